@@ -8,5 +8,6 @@ void add_kinematics_commands(CLI::App& app);  // model check, fk, ik, jacobian
 void add_dynamics_commands(CLI::App& app);    // id, fd, mass, demo
 void add_swing_command(CLI::App& app);        // swing
 void add_design_command(CLI::App& app);       // design
+void add_plan_command(CLI::App& app);         // plan
 
 }  // namespace rds::cli

@@ -17,6 +17,12 @@ PtpMotion::PtpMotion(const RobotModel& model, const VecX& q_start, const VecX& q
   for (Profile& p : axes_) p.stretch_to(duration_);
 }
 
+void PtpMotion::stretch_to(double duration) {
+  if (duration <= duration_) return;
+  duration_ = duration;
+  for (Profile& p : axes_) p.stretch_to(duration);
+}
+
 void PtpMotion::sample(double t, JointCommand& out) const {
   for (size_t k = 0; k < axes_.size(); ++k) {
     const MotionSample s = axes_[k].sample(t);

@@ -24,6 +24,8 @@ class PtpMotion {
             const PtpOverrides& overrides = {});
   double duration() const { return duration_; }
   int leading_axis() const { return leading_; }
+  // Slows all axes uniformly in time to last `duration` ≥ duration() (speed override, IPO rounding).
+  void stretch_to(double duration);
   // Command at t ∈ [0, duration()] into `out` (sized nq).
   void sample(double t, JointCommand& out) const;
 

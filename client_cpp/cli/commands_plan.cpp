@@ -1,0 +1,117 @@
+// rds plan: run a robot program through the RCS interpolator; JSON summary (timing per motion, messages, how
+// much of each joint limit is used) and the command trajectory at the IPO cycle as CSV.
+#include <fstream>
+#include <memory>
+
+#include "client_cpp/cli/cli_util.hpp"
+#include "client_cpp/cli/commands.hpp"
+#include "sim/core/pose.hpp"
+#include "sim/rcs/interpolator.hpp"
+#include "sim/rcs/program_json.hpp"
+
+namespace rds::cli {
+namespace {
+
+struct Args {
+  std::string model, program, planner, out;
+  double override_pct = 0;  // 0: the program's
+  bool strict = false;
+};
+
+void write_csv(const std::string& path, const RobotModel& m, const std::vector<IpoSample>& samples) {
+  std::ofstream csv(path);
+  if (!csv) throw UsageError("--out: cannot write " + path);
+  csv.precision(12);
+  csv << "t";
+  for (const char* name : {"q_cmd", "qd_cmd", "qdd_cmd"})
+    for (int i = 1; i <= m.nq; ++i) csv << "," << name << i;
+  csv << ",x,y,z,A,B,C\n";
+  for (const IpoSample& s : samples) {
+    csv << s.t;
+    for (const VecX* v : {&s.q, &s.qd, &s.qdd})
+      for (int i = 0; i < m.nq; ++i) csv << "," << (*v)[i];
+    const Vec3 p = s.X_WT.translation(), abc = abc_deg_from_pose(s.X_WT);
+    csv << "," << p.x() << "," << p.y() << "," << p.z() << "," << abc.x() << "," << abc.y() << "," << abc.z()
+        << "\n";
+  }
+  if (!csv) throw std::runtime_error("--out: writing " + path + " failed");
+}
+
+nlohmann::json limit_json(const RobotModel& m, const std::vector<IpoSample>& samples, double ipo,
+                          bool smooth) {
+  nlohmann::json axes = nlohmann::json::array();
+  for (int i = 0; i < m.nq; ++i) {
+    double v = 0, a = 0, j = 0;
+    for (size_t k = 0; k < samples.size(); ++k) {
+      v = std::max(v, std::fabs(samples[k].qd[i]) / m.limits[i].qd_max);
+      a = std::max(a, std::fabs(samples[k].qdd[i]) / m.limits[i].qdd_max);
+      if (smooth && k > 0)
+        j = std::max(j, std::fabs(samples[k].qdd[i] - samples[k - 1].qdd[i]) / ipo / m.limits[i].qddd_max);
+    }
+    nlohmann::json axis = {{"axis", m.joint_names[i]}, {"velocity", v}, {"acceleration", a}};
+    if (smooth) axis["jerk"] = j;
+    axes.push_back(axis);
+  }
+  return axes;
+}
+
+void run_plan(const Args& a) {
+  const RobotModelPtr m = load_model_or_throw(a.model);
+  auto loaded = load_program(a.program, *m);
+  if (!loaded) throw UsageError(loaded.error());
+  Program program = std::move(loaded).value();
+  if (!a.planner.empty())
+    for (MotionSpec& s : program.motions)
+      s.speeds.planner = a.planner == "ramp" ? ProfileKind::Ramp : ProfileKind::Smooth;
+  if (a.override_pct != 0) program.settings.override_speed = a.override_pct / 100;
+  if (a.strict) program.settings.strict = true;
+  const PlanResult r = plan_program(m, program);
+  nlohmann::json motions = nlohmann::json::array(), messages = nlohmann::json::array();
+  static const char* const types[] = {"PTP", "LIN", "CIRC", "WAIT"};
+  for (const MotionTiming& t : r.timing)
+    motions.push_back({{"index", t.index},
+                       {"type", types[static_cast<int>(program.motions[t.index - 1].type)]},
+                       {"start_s", t.start_s},
+                       {"end_s", t.end_s},
+                       {"flyby", t.flyby}});
+  for (const RcsMessage& msg : r.messages)
+    messages.push_back({{"severity", severity_name(msg.severity)},
+                        {"code", static_cast<int>(msg.code)},
+                        {"motion", msg.motion},
+                        {"text", msg.text}});
+  bool smooth = true;
+  for (const MotionSpec& s : program.motions) smooth &= s.speeds.planner == ProfileKind::Smooth;
+  nlohmann::json out = {{"ok", r.ok},
+                        {"duration_s", r.duration()},
+                        {"ipo_cycle_s", program.settings.ipo_cycle},
+                        {"samples", r.samples.size()},
+                        {"motions", motions},
+                        {"messages", messages},
+                        {"limit_use", limit_json(*m, r.samples, program.settings.ipo_cycle, smooth)}};
+  if (!a.out.empty()) {
+    write_csv(a.out, *m, r.samples);
+    out["trajectory"] = a.out;
+  }
+  print_json(out);
+  if (!r.ok)
+    throw std::runtime_error(
+        "plan: the program was refused (see messages); planned up to the refused motion");
+}
+
+}  // namespace
+
+void add_plan_command(CLI::App& app) {
+  auto a = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand("plan", "run a robot program through the RCS interpolator");
+  sub->add_option("--model", a->model, "robot model file")->required();
+  sub->add_option("--program", a->program, "robot program file (docs/program-format.md)")->required();
+  sub->add_option("--planner", a->planner, "smooth or ramp for every motion (default: the program's)")
+      ->check(CLI::IsMember({"smooth", "ramp"}));
+  sub->add_option("--override", a->override_pct, "speed override [%], (0, 100] (default: the program's)")
+      ->check(CLI::Range(1e-9, 100.0));
+  sub->add_flag("--strict", a->strict, "refuse instead of adapting (no speed lowering or fly-by fallback)");
+  sub->add_option("--out", a->out, "CSV: t, q_cmd, qd_cmd, qdd_cmd per axis, x, y, z [m], A, B, C [deg]");
+  sub->callback([a] { run_plan(*a); });
+}
+
+}  // namespace rds::cli

@@ -1,0 +1,105 @@
+#include "sim/rcs/cartesian_sampler.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "sim/kinematics/forward_kinematics.hpp"
+
+namespace rds {
+namespace {
+
+std::string format(const char* fmt, double a, double b = 0) {
+  char text[200];
+  std::snprintf(text, sizeof text, fmt, a, b);
+  return text;
+}
+
+}  // namespace
+
+CartesianSampler::CartesianSampler(const RobotModel& model, const InverseKinematics& ik, const VecX& q_start)
+    : model_(model), ik_(ik), status_(ik.status_bits(q_start)), prev_(q_start) {
+  IkRequest req;
+  req.X_WT = tcp_in_world(model, q_start);
+  req.seed = q_start;
+  req.status = status_;
+  const IkResult r = ik.solve(req);
+  if (!r.solutions.empty()) start_ = r.solutions.front().singularity;
+}
+
+std::optional<SampleFault> CartesianSampler::solve(const Iso3& X, const VecX& seed, VecX& q,
+                                                   IkSolution* info) const {
+  IkRequest req;
+  req.X_WT = X;
+  req.seed = seed;
+  req.status = status_;
+  IkResult r = ik_.solve(req);
+  if (!r.solutions.empty()) {
+    q = r.solutions.front().q;
+    if (info) *info = std::move(r.solutions.front());
+    return std::nullopt;
+  }
+  if (status_) {  // reachable at all, just not in this configuration?
+    req.status.reset();
+    const IkResult any = ik_.solve(req);
+    if (!any.solutions.empty() && any.solutions.front().status)
+      return SampleFault{RcsCode::ConfigurationChange,
+                         "the path needs Status " + std::to_string(*any.solutions.front().status) +
+                             " but the motion runs in Status " + std::to_string(*status_) +
+                             " (LIN/CIRC keep the configuration; use PTP to change it)"};
+  }
+  std::string why = r.error.empty() ? "no IK solution" : r.error;
+  if (!r.rejected.empty()) why += " (" + r.rejected.front() + ")";
+  return SampleFault{RcsCode::PathOutOfReach, why};
+}
+
+std::optional<SampleFault> CartesianSampler::check_singularity(const IkSolution& s) const {
+  if (!s.singularity) return std::nullopt;
+  const SingularityMeasure& m = *s.singularity;
+  // Leaving a singular start is allowed; coming (closer) to a singularity is not.
+  auto closer = [&](double now, double start_value) { return !start_ || now < start_value - 1e-9; };
+  if (s.near_wrist && closer(m.wrist_rad, start_ ? start_->wrist_rad : 0))
+    return SampleFault{RcsCode::SingularityOnPath,
+                       "passes the wrist singularity (" + model_.joint_names[4] +
+                           format(" %.3g° from axes 4 and 6 colinear)", m.wrist_rad * kRadToDeg)};
+  if (s.near_elbow && closer(m.elbow_rad, start_ ? start_->elbow_rad : 0))
+    return SampleFault{RcsCode::SingularityOnPath,
+                       "passes the elbow singularity (" + model_.joint_names[2] +
+                           format(" %.3g° from the arm stretched or folded)", m.elbow_rad * kRadToDeg)};
+  if (s.near_shoulder && closer(m.shoulder_m, start_ ? start_->shoulder_m : 0))
+    return SampleFault{RcsCode::SingularityOnPath, "passes the shoulder singularity (wrist centre" +
+                                                       format(" %.3g mm from axis ", m.shoulder_m * 1e3) +
+                                                       model_.joint_names[0] + ")"};
+  return std::nullopt;
+}
+
+std::optional<SampleFault> CartesianSampler::sample(const PoseFunction& pose, double t, IpoSample& out) {
+  auto at = [&](std::optional<SampleFault> f) {
+    f->what += format(" at t = %.4g s", t);
+    return f;
+  };
+  const Iso3 X = pose(t);
+  IkSolution info;
+  VecX q;
+  if (auto f = solve(X, prev_, q, &info)) return at(f);
+  // A configuration crossing inside one cycle shows as a jump (A4/A6 by π at the wrist, A1 at the shoulder).
+  Eigen::Index k;
+  if ((q - prev_).cwiseAbs().maxCoeff(&k) > kPi / 2)
+    return at(SampleFault{RcsCode::SingularityOnPath,
+                          model_.joint_names[k] + format(" would turn by %.0f° within one cycle: the path "
+                                                         "crosses a singularity",
+                                                         std::fabs(q[k] - prev_[k]) * kRadToDeg)});
+  if (auto f = check_singularity(info)) return at(f);
+  constexpr double h = kDifferenceStep;
+  VecX q_plus, q_minus;
+  if (auto f = solve(pose(t + h), q, q_plus, nullptr)) return at(f);
+  if (auto f = solve(pose(t - h), q, q_minus, nullptr)) return at(f);
+  out.t = t;
+  out.qd = (q_plus - q_minus) / (2 * h);
+  out.qdd = (q_plus - 2 * q + q_minus) / (h * h);
+  out.q = std::move(q);
+  out.X_WT = X;
+  prev_ = out.q;
+  return std::nullopt;
+}
+
+}  // namespace rds

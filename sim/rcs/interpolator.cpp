@@ -1,0 +1,139 @@
+#include "sim/rcs/interpolator.hpp"
+
+#include <cmath>
+
+#include "sim/kinematics/forward_kinematics.hpp"
+#include "sim/rcs/blend.hpp"
+#include "sim/rcs/validate_motion.hpp"
+
+namespace rds {
+
+Interpolator::Interpolator(RobotModelPtr model, const PlannerSettings& settings, const VecX& q_start)
+    : model_(std::move(model)), ik_(model_), settings_(settings), q_end_(q_start) {}
+
+void Interpolator::emit(const PlannedMotion& m, int from, int to, long c0) {
+  for (int k = from; k < to; ++k) release(m.samples()[k], c0 + k);
+}
+
+void Interpolator::release(const IpoSample& s, long cycle) {
+  ready_.push_back(s);
+  ready_.back().t = cycle * settings_.ipo_cycle;  // from whole cycles: no drift over long programs
+  clock_ = cycle;
+}
+
+void Interpolator::hold(PlannedMotion m, int from, long c0) {
+  const int earliest = std::max(from, m.cycles() - criterion_cycles(m, settings_));
+  emit(m, from, earliest, c0);
+  pending_ = std::move(m);
+  pending_from_ = earliest;
+  pending_c0_ = c0;
+}
+
+bool Interpolator::add(const MotionSpec& spec) {
+  refused_ = true;  // until planned
+  const int index = spec.id > 0 ? spec.id : count_ + 1;
+  if (const auto bad = validate_motion(*model_, spec)) {
+    messages_.push_back(
+        {Severity::Error, RcsCode::InvalidRequest, motion_name(spec, index) + ": " + bad->text(), index});
+    return false;
+  }
+  auto planned = PlannedMotion::plan(*model_, ik_, spec, index, q_end_, settings_, messages_);
+  if (!planned) return false;
+  const double ipo = settings_.ipo_cycle;
+  long c0 = clock_;
+  int from = 1;
+  if (pending_) {
+    const PlannedMotion& A = *pending_;
+    const BlendWindow w = blend_window(A, *planned, settings_);
+    int m = w.fits ? w.cycles : 0;
+    BlendSamples blend;
+    std::string why = w.why_not;
+    while (m > 0) {
+      blend = blend_samples(*model_, ik_, A, *planned, m, settings_);
+      if (blend.fault.empty()) break;
+      why = blend.fault;
+      m = std::min(m - 1, m * 3 / 4);
+    }
+    const std::string name = motion_name(A.spec(), A.index());
+    if (m < w.cycles || !w.fits) {
+      if (settings_.strict) {
+        messages_.push_back({Severity::Error, RcsCode::FlybyImpossibleStrict,
+                             name + ": fly-by not possible: " + why, A.index()});
+        return false;
+      }
+      if (m == 0)
+        messages_.push_back({Severity::Warning, RcsCode::FlybyNotPossible,
+                             name + ": fly-by not possible, exact stop instead: " + why, A.index()});
+      else
+        messages_.push_back({Severity::Warning, RcsCode::FlybyZoneReduced,
+                             name + ": fly-by shortened from " + std::to_string(w.cycles) + " to " +
+                                 std::to_string(m) + " IPO cycles: " + why,
+                             A.index()});
+    }
+    const int k0 = A.cycles() - m;
+    emit(A, pending_from_, k0, pending_c0_);
+    for (int j = std::max(0, pending_from_ - k0); j <= m && m > 0; ++j)
+      release(blend.samples[j], pending_c0_ + k0 + j);
+    if (m == 0) emit(A, std::max(pending_from_, k0), A.cycles() + 1, pending_c0_);
+    timing_.back().flyby = m > 0;
+    c0 = pending_c0_ + k0;
+    from = m + 1;
+    pending_.reset();
+  }
+  ++count_;
+  refused_ = false;
+  q_end_ = planned->q_end();
+  timing_.push_back({index, c0 * ipo, (c0 + planned->cycles()) * ipo, false});
+  if (spec.approx.any())
+    hold(std::move(*planned), from, c0);
+  else
+    emit(*planned, from, planned->cycles() + 1, c0);
+  return true;
+}
+
+void Interpolator::finish() {
+  if (!pending_) return;
+  const PlannedMotion& A = *pending_;
+  if (!refused_)  // after a refused motion its error already says why the program stops here
+    messages_.push_back(
+        {Severity::Warning, RcsCode::FlybyNoNextMotion,
+         motion_name(A.spec(), A.index()) + ": fly-by programmed but no motion follows: exact stop",
+         A.index()});
+  emit(A, pending_from_, A.cycles() + 1, pending_c0_);
+  pending_.reset();
+}
+
+IpoStatus Interpolator::next(IpoSample& out) {
+  if (ready_.empty()) return pending_ ? IpoStatus::NeedMoreData : IpoStatus::Idle;
+  out = std::move(ready_.front());
+  ready_.pop_front();
+  return ready_.empty() && !pending_ ? IpoStatus::Final : IpoStatus::Ok;
+}
+
+PlanResult plan_program(const RobotModelPtr& model, const Program& program) {
+  PlanResult r;
+  Interpolator ip(model, program.settings, program.q_start);
+  const int n = model->nq;
+  r.samples.push_back(
+      {0.0, program.q_start, VecX::Zero(n), VecX::Zero(n), tcp_in_world(*model, program.q_start), 0});
+  auto drain = [&] {
+    IpoSample s;
+    for (IpoStatus st = ip.next(s); st == IpoStatus::Ok || st == IpoStatus::Final; st = ip.next(s))
+      r.samples.push_back(std::move(s));
+  };
+  r.ok = true;
+  for (const MotionSpec& m : program.motions) {
+    if (!ip.add(m)) {
+      r.ok = false;
+      break;
+    }
+    drain();
+  }
+  ip.finish();
+  drain();
+  r.timing = ip.timing();
+  r.messages = ip.messages();
+  return r;
+}
+
+}  // namespace rds

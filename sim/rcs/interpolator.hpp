@@ -1,0 +1,74 @@
+#pragma once
+// The RCS interpolator as a controller runs it: motions come in one at a time (the advance run), each is
+// planned on arrival, and the IPO samples go out one cycle at a time (the main run). A motion with a fly-by
+// criterion cannot be finished before the next one is known: once the output reaches the earliest point
+// where its blend could start, next() answers NeedMoreData until add() or finish() is called (RRS
+// GET_NEXT_STEP's "need more data"). finish() ends the program: a pending fly-by becomes an exact stop.
+#include <deque>
+#include <optional>
+#include <vector>
+
+#include "sim/rcs/planned_motion.hpp"
+
+namespace rds {
+
+enum class IpoStatus {
+  Ok,            // a sample
+  Final,         // a sample, the last of everything queued: the robot is at rest at the last target
+  NeedMoreData,  // no sample: the current motion flies by and the next is not known yet
+  Idle,          // no sample: nothing queued
+};
+
+struct MotionTiming {
+  int index = 0;       // 1-based, as in the program
+  double start_s = 0;  // when it starts moving (inside the previous blend when that flew by)
+  double end_s = 0;    // when it would reach its end point; a fly-by leaves it earlier
+  bool flyby = false;  // blended into the next motion
+};
+
+class Interpolator {
+ public:
+  Interpolator(RobotModelPtr model, const PlannerSettings& settings, const VecX& q_start);
+
+  // Plans the next motion from where the previous one ends. false: refused (the error is in messages(), the
+  // queue is as before and the interpolator usable).
+  bool add(const MotionSpec& spec);
+  void finish();
+  IpoStatus next(IpoSample& out);
+
+  const std::vector<RcsMessage>& messages() const { return messages_; }
+  const std::vector<MotionTiming>& timing() const { return timing_; }
+  const VecX& q_end() const { return q_end_; }  // where the next motion will start [rad]
+  const PlannerSettings& settings() const { return settings_; }
+  int motions_added() const { return count_; }
+
+ private:
+  void emit(const PlannedMotion& m, int from, int to, long c0);  // its samples [from, to) at cycle c0 + k
+  void release(const IpoSample& s, long cycle);
+  void hold(PlannedMotion m, int from, long c0);
+  RobotModelPtr model_;
+  InverseKinematics ik_;
+  PlannerSettings settings_;
+  std::deque<IpoSample> ready_;
+  std::optional<PlannedMotion> pending_;  // flies by: its samples from pending_from_ on wait for the next
+  int pending_from_ = 0;
+  long pending_c0_ = 0;  // its start on the program clock [IPO cycles]
+  long clock_ = 0;       // cycle of the last sample released to ready_
+  VecX q_end_;
+  std::vector<RcsMessage> messages_;
+  std::vector<MotionTiming> timing_;
+  int count_ = 0;
+  bool refused_ = false;  // the last add() was refused
+};
+
+// A whole program, as `rds plan` runs it: every motion added, then finish(); all samples including t = 0.
+struct PlanResult {
+  bool ok = false;  // false: a motion was refused (see messages); samples end before it
+  std::vector<IpoSample> samples;
+  std::vector<MotionTiming> timing;
+  std::vector<RcsMessage> messages;
+  double duration() const { return samples.empty() ? 0.0 : samples.back().t; }
+};
+PlanResult plan_program(const RobotModelPtr& model, const Program& program);
+
+}  // namespace rds

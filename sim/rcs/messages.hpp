@@ -1,0 +1,40 @@
+#pragma once
+// The interpolator's message list (what RRS GET_MESSAGE returns): severity, a stable numeric code and a text
+// that names the motion (1-based, as in the program) and the axis. Codes are part of the interface: never
+// renumber, only add (docs/program-format.md lists them).
+#include <string>
+#include <vector>
+
+namespace rds {
+
+enum class Severity { Info = 0, Warning = 1, Error = 2 };
+
+enum class RcsCode : int {
+  // Warnings: the motion runs, differently from what was programmed.
+  PathSpeedLowered = 101,    // joints cannot follow the programmed Cartesian speed: slowed uniformly
+  FlybyNotPossible = 102,    // zone does not fit the segments: exact stop instead
+  FlybyZoneReduced = 103,    // blend shortened to keep a joint limit
+  FlybyNoNextMotion = 104,   // fly-by at the last motion: exact stop
+  OrientationIgnored = 105,  // "constant" orientation: the target's orientation is not used
+  // Errors: the motion is refused before it starts.
+  TargetOutOfReach = 201,       // no IK solution for a target pose
+  TargetBeyondLimits = 202,     // target joints outside the position limits
+  PathOutOfReach = 203,         // a LIN/CIRC sample has no solution (leaves the workspace or the limits)
+  ConfigurationChange = 204,    // a LIN/CIRC would need another Status on its way
+  SingularityOnPath = 205,      // a LIN/CIRC passes a wrist, elbow or shoulder singularity
+  InvalidGeometry = 206,        // CIRC with colinear points, full circle, ...
+  JointSpeedExceeded = 207,     // strict mode: the programmed Cartesian speed exceeds a joint limit
+  FlybyImpossibleStrict = 208,  // strict mode: a programmed fly-by cannot be done
+  InvalidRequest = 209,         // a motion or setting the interpolator cannot take (bad value, wrong state)
+};
+
+struct RcsMessage {
+  Severity severity = Severity::Info;
+  RcsCode code = RcsCode::InvalidRequest;
+  std::string text;
+  int motion = 0;  // 1-based index of the motion it is about (0: none)
+};
+
+const char* severity_name(Severity s);
+
+}  // namespace rds

@@ -1,0 +1,273 @@
+#include "sim/rcs/planned_motion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "sim/kinematics/forward_kinematics.hpp"
+#include "sim/rcs/cartesian_sampler.hpp"
+#include "sim/rcs/ptp.hpp"
+
+namespace rds {
+namespace {
+
+constexpr double kLimitTolerance = 1e-9;  // relative: sampled use above 1 + this is a violation
+
+struct Planning {
+  const RobotModel& model;
+  const InverseKinematics& ik;
+  const MotionSpec& spec;
+  int index;
+  const PlannerSettings& settings;
+  std::vector<RcsMessage>& messages;
+
+  std::string name() const { return motion_name(spec, index); }
+  std::nullopt_t refuse(RcsCode code, const std::string& what) const {
+    messages.push_back({Severity::Error, code, name() + ": " + what, index});
+    return std::nullopt;
+  }
+  void warn(RcsCode code, const std::string& what, Severity s = Severity::Warning) const {
+    messages.push_back({s, code, name() + ": " + what, index});
+  }
+  int cycles(double duration) const {
+    return std::max(0, static_cast<int>(std::ceil(duration / settings.ipo_cycle - 1e-9)));
+  }
+};
+
+std::string format(const char* fmt, double a, double b = 0, double c = 0) {
+  char text[240];
+  std::snprintf(text, sizeof text, fmt, a, b, c);
+  return text;
+}
+
+std::string beyond_limits(const RobotModel& m, const VecX& q) {
+  for (int k = 0; k < m.nq; ++k)
+    if (q[k] < m.limits[k].q_min || q[k] > m.limits[k].q_max)
+      return m.joint_names[k] + format(" = %.4g° is outside its limits [%.4g°, %.4g°]", q[k] * kRadToDeg,
+                                       m.limits[k].q_min * kRadToDeg, m.limits[k].q_max * kRadToDeg);
+  return {};
+}
+
+std::optional<VecX> ptp_target(const Planning& p, const VecX& q_start) {
+  const Target& target = p.spec.target;
+  if (target.q) {
+    if (const std::string why = beyond_limits(p.model, *target.q); !why.empty())
+      return p.refuse(RcsCode::TargetBeyondLimits, "target " + why);
+    return *target.q;
+  }
+  IkRequest req;
+  req.X_WT = *target.X_WT;
+  req.seed = q_start;  // without Status/Turn: the solution nearest the current joints, as a KRC does
+  req.status = target.status;
+  req.turn = target.turn;
+  const IkResult r = p.ik.solve(req);
+  if (r.solutions.empty()) {
+    std::string why = r.error;
+    for (const std::string& s : r.rejected) why += "; " + s;
+    return p.refuse(RcsCode::TargetOutOfReach, "target pose: " + why);
+  }
+  return r.solutions.front().q;
+}
+
+std::vector<IpoSample> sample_ptp(const Planning& p, const PtpMotion& ptp, int cycles) {
+  std::vector<IpoSample> out(cycles + 1);
+  JointCommand c{VecX(p.model.nq), VecX(p.model.nq), VecX(p.model.nq)};
+  for (int k = 0; k <= cycles; ++k) {
+    IpoSample& s = out[k];
+    s.t = k * p.settings.ipo_cycle;
+    ptp.sample(k == cycles ? ptp.duration() : s.t, c);
+    s.q = c.q;
+    s.qd = c.qd;
+    s.qdd = c.qdd;
+    s.X_WT = tcp_in_world(p.model, s.q);
+    s.motion = p.index;
+  }
+  return out;
+}
+
+std::optional<std::vector<IpoSample>> plan_ptp(const Planning& p, const VecX& q_start) {
+  const auto q_target = ptp_target(p, q_start);
+  if (!q_target) return std::nullopt;
+  const double oa = p.settings.override_acc;
+  PtpMotion ptp(p.model, q_start, *q_target, p.spec.speeds.planner,
+                {p.spec.speeds.vel_axis, p.spec.speeds.acc_axis * oa});
+  const int n = p.cycles(ptp.duration() / p.settings.override_speed);
+  ptp.stretch_to(n * p.settings.ipo_cycle);
+  return sample_ptp(p, ptp, n);
+}
+
+std::optional<Iso3> cartesian_target(const Planning& p, const Target& target) {
+  if (target.X_WT) return *target.X_WT;
+  if (const std::string why = beyond_limits(p.model, *target.q); !why.empty())
+    return p.refuse(RcsCode::TargetBeyondLimits, "target " + why);
+  return tcp_in_world(p.model, *target.q);
+}
+
+std::optional<SampleFault> walk(const Planning& p, const CartesianMotion& cm, const VecX& q_start, int cycles,
+                                std::vector<IpoSample>& out) {
+  CartesianSampler sampler(p.model, p.ik, q_start);
+  const PoseFunction pose = [&cm](double t) { return cm.pose(t); };
+  out.assign(cycles + 1, IpoSample{});
+  for (int k = 0; k <= cycles; ++k) {
+    if (auto f = sampler.sample(pose, k * p.settings.ipo_cycle, out[k])) return f;
+    out[k].motion = p.index;
+  }
+  out.front().q = q_start;  // exact, not the IK's round-off
+  return std::nullopt;
+}
+
+// Uniform slow-down until the joints can follow: the path is kept, every joint's velocity scales by 1/k,
+// acceleration by 1/k², jerk by 1/k³ — so one stretch by LimitUse::stretch() suffices up to sampling.
+std::optional<std::vector<IpoSample>> plan_cartesian(const Planning& p, const VecX& q_start,
+                                                     std::optional<CartesianMotion>& cart) {
+  const auto X1 = cartesian_target(p, p.spec.target);
+  if (!X1) return std::nullopt;
+  const MotionSpeeds& sp = p.spec.speeds;
+  const double oa = p.settings.override_acc;
+  const CartesianLimits lim{{sp.vel_cp, sp.acc_cp * oa, sp.jerk_cp * oa},
+                            {sp.vel_ori, sp.acc_ori * oa, sp.jerk_ori * oa}};
+  const Iso3 X0 = tcp_in_world(p.model, q_start);
+  Expected<CartesianMotion> made = Error{};
+  if (p.spec.type == MotionType::Lin) {
+    made = CartesianMotion::lin(X0, *X1, sp.planner, lim, sp.ori);
+  } else {
+    const auto via = cartesian_target(p, p.spec.via);
+    if (!via) return std::nullopt;
+    made = CartesianMotion::circ(X0, via->translation(), *X1, sp.planner, lim, sp.ori);
+  }
+  if (!made) return p.refuse(RcsCode::InvalidGeometry, made.error());
+  CartesianMotion cm = std::move(made).value();
+  if (sp.ori == OriMode::Constant && Quat(X0.linear()).angularDistance(Quat(X1->linear())) > 1e-6)
+    p.warn(RcsCode::OrientationIgnored, "constant orientation: the target's orientation is not used",
+           Severity::Info);
+  const double programmed = cm.duration() / p.settings.override_speed;
+  double duration = programmed;
+  std::vector<IpoSample> samples;
+  LimitUse worst, last;
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    const int n = p.cycles(duration);
+    cm.stretch_to(n * p.settings.ipo_cycle);
+    if (auto f = walk(p, cm, q_start, n, samples)) return p.refuse(f->code, f->what);
+    const LimitUse use = limit_use(p.model, samples, p.settings.ipo_cycle, sp.planner == ProfileKind::Smooth);
+    if (attempt == 0) worst = use;
+    last = use;
+    if (use.stretch() <= 1 + kLimitTolerance) break;
+    duration = n * p.settings.ipo_cycle * use.stretch() * (1 + 1e-9);
+  }
+  if (last.stretch() > 1 + 1e-6)  // the sampled use did not settle (a path closing in on a singularity)
+    return p.refuse(RcsCode::JointSpeedExceeded,
+                    p.model.joint_names[last.axis_v] + " cannot follow the path even when slowed down");
+  if (worst.stretch() > 1 + kLimitTolerance) {
+    const bool by_v = worst.v >= worst.a && worst.v >= worst.j;
+    const bool by_a = !by_v && worst.a >= worst.j;
+    const int axis = by_v ? worst.axis_v : by_a ? worst.axis_a : worst.axis_j;
+    const char* what = by_v ? "velocity" : by_a ? "acceleration" : "jerk";
+    const double need = by_v ? worst.v : by_a ? worst.a : worst.j;
+    const std::string text = p.model.joint_names[axis] + format(" would need %.3g× its ", need) + what +
+                             " limit at the programmed speed";
+    if (p.settings.strict) return p.refuse(RcsCode::JointSpeedExceeded, text);
+    p.warn(RcsCode::PathSpeedLowered,
+           text + format(": the whole motion is slowed to %.3g× speed (%.4g s instead of %.4g s)",
+                         programmed / cm.duration(), cm.duration(), programmed));
+  }
+  if (p.spec.target.q && p.ik.status_bits(*p.spec.target.q) != p.ik.status_bits(q_start))
+    return p.refuse(RcsCode::ConfigurationChange,
+                    "the target joints are in another Status than the start (LIN/CIRC keep the "
+                    "configuration; use PTP to change it)");
+  cart = std::move(cm);
+  return samples;
+}
+
+std::vector<IpoSample> plan_wait(const Planning& p, const VecX& q) {
+  std::vector<IpoSample> out(p.cycles(p.spec.wait_s) + 1);
+  const Iso3 X = tcp_in_world(p.model, q);
+  for (size_t k = 0; k < out.size(); ++k)
+    out[k] = {k * p.settings.ipo_cycle, q, VecX::Zero(q.size()), VecX::Zero(q.size()), X, p.index};
+  return out;
+}
+
+}  // namespace
+
+double LimitUse::stretch() const {
+  return std::max({1.0, v, std::sqrt(a), std::cbrt(j)});
+}
+
+LimitUse limit_use(const RobotModel& model, const std::vector<IpoSample>& samples, double ipo_cycle,
+                   bool with_jerk, size_t first, size_t last) {
+  LimitUse u;
+  last = std::min(last, samples.size() - 1);
+  for (size_t k = first; k <= last; ++k) {
+    for (int i = 0; i < model.nq; ++i) {
+      const JointLimits& l = model.limits[i];
+      const double v = std::fabs(samples[k].qd[i]) / l.qd_max, a = std::fabs(samples[k].qdd[i]) / l.qdd_max;
+      if (v > u.v) u.v = v, u.axis_v = i;
+      if (a > u.a) u.a = a, u.axis_a = i;
+      if (with_jerk && k > first) {
+        const double j = std::fabs(samples[k].qdd[i] - samples[k - 1].qdd[i]) / ipo_cycle / l.qddd_max;
+        if (j > u.j) u.j = j, u.axis_j = i;
+      }
+    }
+  }
+  return u;
+}
+
+std::optional<PlannedMotion> PlannedMotion::plan(const RobotModel& model, const InverseKinematics& ik,
+                                                 const MotionSpec& spec, int index, const VecX& q_start,
+                                                 const PlannerSettings& settings,
+                                                 std::vector<RcsMessage>& messages) {
+  const Planning p{model, ik, spec, index, settings, messages};
+  PlannedMotion m;
+  m.spec_ = spec;
+  m.index_ = index;
+  std::optional<std::vector<IpoSample>> samples;
+  switch (spec.type) {
+    case MotionType::Ptp:
+      samples = plan_ptp(p, q_start);
+      break;
+    case MotionType::Lin:
+    case MotionType::Circ:
+      samples = plan_cartesian(p, q_start, m.cart_);
+      break;
+    case MotionType::Wait:
+      samples = plan_wait(p, q_start);
+      break;
+  }
+  if (!samples) return std::nullopt;
+  m.samples_ = std::move(*samples);
+  return m;
+}
+
+double PlannedMotion::axis_fraction_left(int k) const {
+  double f = 0;
+  const VecX &q0 = samples_.front().q, &q1 = samples_.back().q, &q = samples_[k].q;
+  for (Eigen::Index i = 0; i < q.size(); ++i)
+    if (std::fabs(q1[i] - q0[i]) > 1e-12) f = std::max(f, std::fabs(q1[i] - q[i]) / std::fabs(q1[i] - q0[i]));
+  return f;
+}
+
+double PlannedMotion::axis_fraction_done(int k) const {
+  double f = 0;
+  const VecX &q0 = samples_.front().q, &q1 = samples_.back().q, &q = samples_[k].q;
+  for (Eigen::Index i = 0; i < q.size(); ++i)
+    if (std::fabs(q1[i] - q0[i]) > 1e-12) f = std::max(f, std::fabs(q[i] - q0[i]) / std::fabs(q1[i] - q0[i]));
+  return f;
+}
+
+std::string motion_name(const MotionSpec& spec, int index) {
+  static const char* const names[] = {"PTP", "LIN", "CIRC", "WAIT"};
+  return "motion " + std::to_string(index) + " (" + names[static_cast<int>(spec.type)] + ")";
+}
+
+const char* severity_name(Severity s) {
+  switch (s) {
+    case Severity::Info:
+      return "info";
+    case Severity::Warning:
+      return "warning";
+    case Severity::Error:
+      return "error";
+  }
+  return "?";
+}
+
+}  // namespace rds

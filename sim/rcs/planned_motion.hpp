@@ -1,0 +1,58 @@
+#pragma once
+// One motion of a program planned from rest to rest and sampled at the IPO cycle, before fly-by (blend.hpp
+// joins neighbours). Planning resolves the target (IK with Status/Turn for a PTP pose), checks every sample
+// (reach, configuration, singularities, joint limits) and slows a LIN/CIRC uniformly where the joints cannot
+// follow the programmed Cartesian speed — the real controller's behaviour; strict mode refuses instead.
+// Every motion lasts a whole number of IPO cycles, as on a KRC.
+#include <optional>
+#include <vector>
+
+#include "sim/kinematics/inverse_kinematics.hpp"
+#include "sim/rcs/ipo_sample.hpp"
+#include "sim/rcs/lin.hpp"
+#include "sim/rcs/messages.hpp"
+#include "sim/rcs/motion_spec.hpp"
+
+namespace rds {
+
+// How much of each joint limit a sampled trajectory uses (1 = at the limit), and by which axis. Velocity and
+// acceleration at the samples; jerk as the difference of sampled accelerations over one cycle (smooth only).
+struct LimitUse {
+  double v = 0, a = 0, j = 0;
+  int axis_v = 0, axis_a = 0, axis_j = 0;
+  // The uniform time stretch that brings every ratio to ≤ 1: max(v, √a, ∛j).
+  double stretch() const;
+};
+LimitUse limit_use(const RobotModel& model, const std::vector<IpoSample>& samples, double ipo_cycle,
+                   bool with_jerk, size_t first = 0, size_t last = SIZE_MAX);
+
+class PlannedMotion {
+ public:
+  // Plans `spec` (1-based `index`) from rest at q_start; refusals and warnings go to `messages`.
+  static std::optional<PlannedMotion> plan(const RobotModel& model, const InverseKinematics& ik,
+                                           const MotionSpec& spec, int index, const VecX& q_start,
+                                           const PlannerSettings& settings,
+                                           std::vector<RcsMessage>& messages);
+
+  const MotionSpec& spec() const { return spec_; }
+  int index() const { return index_; }
+  int cycles() const { return static_cast<int>(samples_.size()) - 1; }
+  const std::vector<IpoSample>& samples() const { return samples_; }  // local times k·ipo, k = 0..cycles()
+  const VecX& q_end() const { return samples_.back().q; }
+  const Iso3& X_end() const { return samples_.back().X_WT; }
+  const std::optional<CartesianMotion>& cartesian() const { return cart_; }
+  // Joint-space progress at sample k: the largest fraction of its distance any axis has left / done.
+  double axis_fraction_left(int k) const;
+  double axis_fraction_done(int k) const;
+
+ private:
+  MotionSpec spec_;
+  int index_ = 0;
+  std::vector<IpoSample> samples_;
+  std::optional<CartesianMotion> cart_;
+};
+
+// "motion 3 (LIN)" — how messages name a motion.
+std::string motion_name(const MotionSpec& spec, int index);
+
+}  // namespace rds

@@ -1,0 +1,193 @@
+#include "sim/rcs/program_json.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "sim/core/pose.hpp"
+#include "sim/model/json_reader.hpp"
+#include "sim/rcs/validate_motion.hpp"
+
+namespace rds {
+namespace {
+
+constexpr std::string_view kFormat = "rds-program/1";
+
+// Points a FieldProblem at its place under `base` ("/motions/3" + "/approx/dis_m").
+[[noreturn]] void fail_at(const JsonNode& base, const FieldProblem& p) {
+  throw JsonError(base.pointer() + "/" + p.field, p.what);
+}
+
+VecX joints_deg(const JsonNode& n, const RobotModel& model) {
+  const std::vector<double> v = n.numbers(model.nq);
+  VecX q(model.nq);
+  for (int i = 0; i < model.nq; ++i) q[i] = v[i] * kDegToRad;
+  return q;
+}
+
+Target read_pose(const JsonNode& n, bool with_configuration) {
+  if (with_configuration)
+    n.only_keys({"xyz_m", "abc_deg", "status", "turn"});
+  else
+    n.only_keys({"xyz_m", "abc_deg"});
+  Target t;
+  t.X_WT = pose_from_xyz_abc_deg(n.at("xyz_m").vec3(), n.at("abc_deg").vec3());
+  if (auto s = n.find("status")) t.status = s->integer();
+  if (auto s = n.find("turn")) t.turn = s->integer();
+  return t;
+}
+
+// A motion's end point: exactly one of joints_deg / pose.
+Target read_target(const JsonNode& m, const RobotModel& model, bool with_configuration) {
+  const bool joints = m.has("joints_deg"), pose = m.has("pose");
+  if (joints == pose) m.fail("give exactly one of joints_deg and pose");
+  if (joints) return Target{joints_deg(m.at("joints_deg"), model), std::nullopt, std::nullopt, std::nullopt};
+  return read_pose(m.at("pose"), with_configuration);
+}
+
+Target read_via(const JsonNode& v, const RobotModel& model) {
+  if (v.has("joints_deg")) {
+    v.only_keys({"joints_deg"});
+    return Target{joints_deg(v.at("joints_deg"), model), std::nullopt, std::nullopt, std::nullopt};
+  }
+  v.only_keys({"xyz_m", "abc_deg"});
+  Target t;
+  const Vec3 abc = v.has("abc_deg") ? v.at("abc_deg").vec3() : Vec3::Zero();  // only the position is used
+  t.X_WT = pose_from_xyz_abc_deg(v.at("xyz_m").vec3(), abc);
+  return t;
+}
+
+// Reads the speed keys present in `n` over `s` (defaults, then per-motion overrides).
+void read_speeds(const JsonNode& n, MotionSpeeds& s) {
+  if (auto p = n.find("planner")) {
+    const std::string k = p->string();
+    if (k != "smooth" && k != "ramp") p->fail("must be \"smooth\" or \"ramp\"");
+    s.planner = k == "smooth" ? ProfileKind::Smooth : ProfileKind::Ramp;
+  }
+  auto number = [&](const char* key, double& out, double scale) {
+    if (auto v = n.find(key)) out = v->number() * scale;
+  };
+  number("vel_axis_pct", s.vel_axis, 0.01);
+  number("acc_axis_pct", s.acc_axis, 0.01);
+  number("vel_cp", s.vel_cp, 1);
+  number("acc_cp", s.acc_cp, 1);
+  number("jerk_cp", s.jerk_cp, 1);
+  number("vel_ori_deg", s.vel_ori, kDegToRad);
+  number("acc_ori_deg", s.acc_ori, kDegToRad);
+  number("jerk_ori_deg", s.jerk_ori, kDegToRad);
+  if (auto o = n.find("ori")) {
+    const std::string k = o->string();
+    if (k == "var")
+      s.ori = OriMode::Var;
+    else if (k == "constant")
+      s.ori = OriMode::Constant;
+    else if (k == "joint")
+      s.ori = OriMode::Joint;
+    else
+      o->fail("must be \"var\", \"constant\" or \"joint\"");
+  }
+}
+
+Approx read_approx(const JsonNode& a) {
+  a.only_keys({"dis_m", "vel_pct", "ori_deg", "ptp_pct"});
+  Approx x;
+  if (auto v = a.find("dis_m")) x.dis_m = v->number();
+  if (auto v = a.find("vel_pct")) x.vel_fraction = v->number() / 100;
+  if (auto v = a.find("ori_deg")) x.ori_rad = v->number() * kDegToRad;
+  if (auto v = a.find("ptp_pct")) x.ptp_fraction = v->number() / 100;
+  return x;
+}
+
+#define RDS_SPEED_KEYS                                                                                    \
+  "planner", "vel_axis_pct", "acc_axis_pct", "vel_cp", "acc_cp", "jerk_cp", "vel_ori_deg", "acc_ori_deg", \
+      "jerk_ori_deg", "ori"
+
+MotionSpec read_motion(const JsonNode& m, const RobotModel& model, const MotionSpeeds& defaults, int index) {
+  MotionSpec spec;
+  spec.id = index;
+  spec.speeds = defaults;
+  const std::string type = m.at("type").string();
+  if (type == "WAIT") {
+    m.only_keys({"type", "s"});
+    spec.type = MotionType::Wait;
+    spec.wait_s = m.number("s");
+  } else if (type == "PTP" || type == "LIN" || type == "CIRC") {
+    if (type == "CIRC")
+      m.only_keys({"type", "joints_deg", "pose", "via", "approx", RDS_SPEED_KEYS});
+    else
+      m.only_keys({"type", "joints_deg", "pose", "approx", RDS_SPEED_KEYS});
+    spec.type = type == "PTP" ? MotionType::Ptp : type == "LIN" ? MotionType::Lin : MotionType::Circ;
+    spec.target = read_target(m, model, spec.type == MotionType::Ptp);
+    if (spec.type == MotionType::Circ) spec.via = read_via(m.at("via"), model);
+    if (auto a = m.find("approx")) spec.approx = read_approx(*a);
+    read_speeds(m, spec.speeds);
+  } else {
+    m.at("type").fail("must be \"PTP\", \"LIN\", \"CIRC\" or \"WAIT\" (got \"" + type + "\")");
+  }
+  if (auto bad = validate_motion(model, spec)) fail_at(m, *bad);
+  return spec;
+}
+
+Program read_program(const JsonNode& root, const RobotModel& model) {
+  root.only_keys({"format", "name", "start", "settings", "defaults", "motions"});
+  if (auto f = root.find("format"); f && f->string() != kFormat)
+    f->fail("unsupported format \"" + f->string() + "\" (this is " + std::string(kFormat) + ")");
+  Program p;
+  const JsonNode start = root.at("start");
+  start.only_keys({"joints_deg", "pose_name"});
+  if (start.has("joints_deg") == start.has("pose_name"))
+    start.fail("give exactly one of joints_deg and pose_name");
+  if (auto j = start.find("joints_deg")) {
+    p.q_start = joints_deg(*j, model);
+  } else {
+    const JsonNode name = start.at("pose_name");
+    const auto it = model.poses.find(name.string());
+    if (it == model.poses.end()) name.fail("the model has no pose \"" + name.string() + "\"");
+    p.q_start = it->second;
+  }
+  for (int i = 0; i < model.nq; ++i)
+    if (p.q_start[i] < model.limits[i].q_min || p.q_start[i] > model.limits[i].q_max)
+      start.fail(model.joint_names[i] + " is outside its position limits");
+  if (auto s = root.find("settings")) {
+    s->only_keys({"ipo_cycle_s", "override_pct", "acc_override_pct", "strict"});
+    if (auto v = s->find("ipo_cycle_s")) p.settings.ipo_cycle = v->number();
+    if (auto v = s->find("override_pct")) p.settings.override_speed = v->number() / 100;
+    if (auto v = s->find("acc_override_pct")) p.settings.override_acc = v->number() / 100;
+    if (auto v = s->find("strict")) p.settings.strict = v->boolean();
+    if (auto bad = validate_settings(p.settings)) fail_at(*s, *bad);
+  }
+  MotionSpeeds defaults;
+  if (auto d = root.find("defaults")) {
+    d->only_keys({RDS_SPEED_KEYS});
+    read_speeds(*d, defaults);
+    if (auto bad = validate_speeds(defaults, MotionType::Ptp)) fail_at(*d, *bad);
+    if (auto bad = validate_speeds(defaults, MotionType::Lin)) fail_at(*d, *bad);
+  }
+  const JsonNode motions = root.at("motions");
+  if (motions.size() == 0) motions.fail("a program needs at least one motion");
+  for (size_t i = 0; i < motions.size(); ++i)
+    p.motions.push_back(read_motion(motions.at(i), model, defaults, static_cast<int>(i) + 1));
+  return p;
+}
+
+}  // namespace
+
+Expected<Program> parse_program(std::string_view text, const std::string& origin, const RobotModel& model) {
+  try {
+    const nlohmann::json j = parse_json_text(text, origin);
+    return read_program(JsonNode(j, ""), model);
+  } catch (const JsonError& e) {
+    return Error{located_message(origin, e)};
+  } catch (const std::runtime_error& e) {  // syntax errors come located already
+    return Error{e.what()};
+  }
+}
+
+Expected<Program> load_program(const std::string& path, const RobotModel& model) {
+  std::ifstream in(path);
+  if (!in) return Error{path + ": cannot read the file"};
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_program(text.str(), path, model);
+}
+
+}  // namespace rds
