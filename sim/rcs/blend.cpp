@@ -120,7 +120,10 @@ BlendSamples blend_samples(const RobotModel& model, const InverseKinematics& ik,
   out.samples.resize(m + 1);
   const int k0 = A.cycles() - m;
   const double ipo = s.ipo_cycle;
-  if (A.cartesian() && B.cartesian()) {
+  // Cartesian superposition needs both poses as functions of time; a #JOINT-orientation motion has its
+  // orientation only through its joints, so it blends in joint space like a PTP.
+  auto posed = [](const PlannedMotion& x) { return x.cartesian() && x.spec().speeds.ori != OriMode::Joint; };
+  if (posed(A) && posed(B)) {
     const CartesianMotion &a = *A.cartesian(), &b = *B.cartesian();
     const Vec3 corner = A.X_end().translation();
     const Mat3 R_corner_T = A.X_end().linear().transpose();

@@ -1,9 +1,11 @@
 #include "sim/rcs/cartesian_sampler.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "sim/kinematics/forward_kinematics.hpp"
+#include "sim/kinematics/jacobian.hpp"
 
 namespace rds {
 namespace {
@@ -16,8 +18,9 @@ std::string format(const char* fmt, double a, double b = 0) {
 
 }  // namespace
 
-CartesianSampler::CartesianSampler(const RobotModel& model, const InverseKinematics& ik, const VecX& q_start)
-    : model_(model), ik_(ik), status_(ik.status_bits(q_start)), prev_(q_start) {
+CartesianSampler::CartesianSampler(const RobotModel& model, const InverseKinematics& ik, const VecX& q_start,
+                                   std::optional<WristInterpolation> wrist)
+    : model_(model), ik_(ik), status_(ik.status_bits(q_start)), prev_(q_start), wrist_(std::move(wrist)) {
   IkRequest req;
   req.X_WT = tcp_in_world(model, q_start);
   req.seed = q_start;
@@ -26,8 +29,36 @@ CartesianSampler::CartesianSampler(const RobotModel& model, const InverseKinemat
   if (!r.solutions.empty()) start_ = r.solutions.front().singularity;
 }
 
-std::optional<SampleFault> CartesianSampler::solve(const Iso3& X, const VecX& seed, VecX& q,
+std::optional<SampleFault> CartesianSampler::solve(double t, const Iso3& X, const VecX& seed, VecX& q,
                                                    IkSolution* info) const {
+  if (!wrist_) return solve_ik(X, seed, q, info);
+  if (auto f = solve_arm(t, X.translation(), seed, q)) return f;
+  if (status_ && ((*ik_.status_bits(q) ^ *status_) & 3))  // shoulder and elbow bits; the wrist may flip
+    return SampleFault{RcsCode::ConfigurationChange,
+                       "the path needs another shoulder/elbow configuration than the start's Status " +
+                           std::to_string(*status_)};
+  return std::nullopt;
+}
+
+std::optional<SampleFault> CartesianSampler::solve_arm(double t, const Vec3& p, const VecX& seed,
+                                                       VecX& q) const {
+  q = seed;
+  const double s = std::clamp(wrist_->fraction(t), 0.0, 1.0);
+  for (int i = 3; i < model_.nq; ++i) q[i] = wrist_->q_start[i] + s * (wrist_->q_end[i] - wrist_->q_start[i]);
+  for (int iter = 0; iter < 30; ++iter) {  // Newton on q1..q3: quadratic convergence from the previous sample
+    const Vec3 e = p - tcp_in_world(model_, q).translation();
+    if (e.norm() < 1e-13) return std::nullopt;
+    const Eigen::Matrix3d J = geometric_jacobian(model_, q).topLeftCorner<3, 3>();
+    const Eigen::FullPivLU<Eigen::Matrix3d> lu(J);
+    if (lu.rank() < 3 || std::fabs(J.determinant()) < 1e-9)
+      return SampleFault{RcsCode::SingularityOnPath, "the arm (A1–A3) is singular on the path"};
+    q.head<3>() += lu.solve(e);
+  }
+  return SampleFault{RcsCode::PathOutOfReach, "the arm (A1–A3) cannot put the TCP on the path"};
+}
+
+std::optional<SampleFault> CartesianSampler::solve_ik(const Iso3& X, const VecX& seed, VecX& q,
+                                                      IkSolution* info) const {
   IkRequest req;
   req.X_WT = X;
   req.seed = seed;
@@ -77,10 +108,10 @@ std::optional<SampleFault> CartesianSampler::sample(const PoseFunction& pose, do
     f->what += format(" at t = %.4g s", t);
     return f;
   };
-  const Iso3 X = pose(t);
+  Iso3 X = pose(t);
   IkSolution info;
   VecX q;
-  if (auto f = solve(X, prev_, q, &info)) return at(f);
+  if (auto f = solve(t, X, prev_, q, &info)) return at(f);
   // A configuration crossing inside one cycle shows as a jump (A4/A6 by π at the wrist, A1 at the shoulder).
   Eigen::Index k;
   if ((q - prev_).cwiseAbs().maxCoeff(&k) > kPi / 2)
@@ -88,11 +119,14 @@ std::optional<SampleFault> CartesianSampler::sample(const PoseFunction& pose, do
                           model_.joint_names[k] + format(" would turn by %.0f° within one cycle: the path "
                                                          "crosses a singularity",
                                                          std::fabs(q[k] - prev_[k]) * kRadToDeg)});
-  if (auto f = check_singularity(info)) return at(f);
+  if (wrist_)
+    X = tcp_in_world(model_, q);  // the orientation results from the wrist joints
+  else if (auto f = check_singularity(info))
+    return at(f);
   constexpr double h = kDifferenceStep;
   VecX q_plus, q_minus;
-  if (auto f = solve(pose(t + h), q, q_plus, nullptr)) return at(f);
-  if (auto f = solve(pose(t - h), q, q_minus, nullptr)) return at(f);
+  if (auto f = solve(t + h, pose(t + h), q, q_plus, nullptr)) return at(f);
+  if (auto f = solve(t - h, pose(t - h), q, q_minus, nullptr)) return at(f);
   out.t = t;
   out.qd = (q_plus - q_minus) / (2 * h);
   out.qdd = (q_plus - 2 * q + q_minus) / (h * h);

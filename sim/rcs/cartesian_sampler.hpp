@@ -20,10 +20,19 @@ struct SampleFault {
 
 using PoseFunction = std::function<Iso3(double t)>;
 
+// OriMode::Joint (KUKA #JOINT): the wrist joints 4–6 move linearly from q_start's to q_end's by
+// fraction(t) ∈ [0, 1] while the arm joints 1–3 put the TCP on the path (Newton on the position); the
+// orientation is whatever results, and a wrist singularity on the way does no harm.
+struct WristInterpolation {
+  VecX q_start, q_end;  // [rad]; only entries 3..5 are used
+  std::function<double(double t)> fraction;
+};
+
 class CartesianSampler {
  public:
   // Tracks from q_start (which must reach pose(0)).
-  CartesianSampler(const RobotModel& model, const InverseKinematics& ik, const VecX& q_start);
+  CartesianSampler(const RobotModel& model, const InverseKinematics& ik, const VecX& q_start,
+                   std::optional<WristInterpolation> wrist = std::nullopt);
 
   // The sample at t (t non-decreasing between calls): q, qd, qdd, X_WT; a fault stops the walk.
   std::optional<SampleFault> sample(const PoseFunction& pose, double t, IpoSample& out);
@@ -31,13 +40,17 @@ class CartesianSampler {
   static constexpr double kDifferenceStep = 1e-3;  // h [s]: truncation ~h²·q⁽⁴⁾/12, round-off ~1e-14/h²
 
  private:
-  std::optional<SampleFault> solve(const Iso3& X, const VecX& seed, VecX& q, IkSolution* info) const;
+  std::optional<SampleFault> solve(double t, const Iso3& X, const VecX& seed, VecX& q,
+                                   IkSolution* info) const;
+  std::optional<SampleFault> solve_ik(const Iso3& X, const VecX& seed, VecX& q, IkSolution* info) const;
+  std::optional<SampleFault> solve_arm(double t, const Vec3& p, const VecX& seed, VecX& q) const;
   std::optional<SampleFault> check_singularity(const IkSolution& s) const;
   const RobotModel& model_;
   const InverseKinematics& ik_;
   std::optional<int> status_;
   std::optional<SingularityMeasure> start_;
   VecX prev_;
+  std::optional<WristInterpolation> wrist_;
 };
 
 }  // namespace rds

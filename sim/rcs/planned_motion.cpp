@@ -104,8 +104,8 @@ std::optional<Iso3> cartesian_target(const Planning& p, const Target& target) {
 }
 
 std::optional<SampleFault> walk(const Planning& p, const CartesianMotion& cm, const VecX& q_start, int cycles,
-                                std::vector<IpoSample>& out) {
-  CartesianSampler sampler(p.model, p.ik, q_start);
+                                const std::optional<WristInterpolation>& wrist, std::vector<IpoSample>& out) {
+  CartesianSampler sampler(p.model, p.ik, q_start, wrist);
   const PoseFunction pose = [&cm](double t) { return cm.pose(t); };
   out.assign(cycles + 1, IpoSample{});
   for (int k = 0; k <= cycles; ++k) {
@@ -114,6 +114,22 @@ std::optional<SampleFault> walk(const Planning& p, const CartesianMotion& cm, co
   }
   out.front().q = q_start;  // exact, not the IK's round-off
   return std::nullopt;
+}
+
+// OriMode::Joint ends in the programmed joints, or for a pose in the solution nearest the start with the
+// start's shoulder and elbow (the wrist may flip: passing its singularity is what #JOINT is for).
+std::optional<VecX> joint_mode_target(const Planning& p, const VecX& q_start, const Iso3& X1) {
+  if (p.spec.target.q) return *p.spec.target.q;
+  IkRequest req;
+  req.X_WT = X1;
+  req.seed = q_start;
+  const IkResult r = p.ik.solve(req);
+  const std::optional<int> start = p.ik.status_bits(q_start);
+  for (const IkSolution& s : r.solutions)  // nearest first
+    if (!start || !s.status || ((*s.status ^ *start) & 3) == 0) return s.q;
+  return p.refuse(RcsCode::TargetOutOfReach,
+                  "target pose: no solution with the start's shoulder and elbow configuration" +
+                      (r.error.empty() ? std::string() : " (" + r.error + ")"));
 }
 
 // Uniform slow-down until the joints can follow: the path is kept, every joint's velocity scales by 1/k,
@@ -140,6 +156,17 @@ std::optional<std::vector<IpoSample>> plan_cartesian(const Planning& p, const Ve
   if (sp.ori == OriMode::Constant && Quat(X0.linear()).angularDistance(Quat(X1->linear())) > 1e-6)
     p.warn(RcsCode::OrientationIgnored, "constant orientation: the target's orientation is not used",
            Severity::Info);
+  std::optional<WristInterpolation> wrist;
+  if (sp.ori == OriMode::Joint) {
+    auto q_end = joint_mode_target(p, q_start, *X1);
+    if (!q_end) return std::nullopt;
+    // The wrist joints follow the orientation profile (or the path when the orientation does not change).
+    const CartesianMotion* c = &cm;
+    wrist = WristInterpolation{q_start, *q_end, [c](double t) {
+                                 if (c->rotation_angle() > 0) return c->rotation_fraction(t);
+                                 return c->path_length() > 0 ? c->path_done(t) / c->path_length() : 1.0;
+                               }};
+  }
   const double programmed = cm.duration() / p.settings.override_speed;
   double duration = programmed;
   std::vector<IpoSample> samples;
@@ -147,7 +174,7 @@ std::optional<std::vector<IpoSample>> plan_cartesian(const Planning& p, const Ve
   for (int attempt = 0; attempt < 8; ++attempt) {
     const int n = p.cycles(duration);
     cm.stretch_to(n * p.settings.ipo_cycle);
-    if (auto f = walk(p, cm, q_start, n, samples)) return p.refuse(f->code, f->what);
+    if (auto f = walk(p, cm, q_start, n, wrist, samples)) return p.refuse(f->code, f->what);
     const LimitUse use = limit_use(p.model, samples, p.settings.ipo_cycle, sp.planner == ProfileKind::Smooth);
     if (attempt == 0) worst = use;
     last = use;
@@ -170,7 +197,9 @@ std::optional<std::vector<IpoSample>> plan_cartesian(const Planning& p, const Ve
            text + format(": the whole motion is slowed to %.3g× speed (%.4g s instead of %.4g s)",
                          programmed / cm.duration(), cm.duration(), programmed));
   }
-  if (p.spec.target.q && p.ik.status_bits(*p.spec.target.q) != p.ik.status_bits(q_start))
+  const int kept = sp.ori == OriMode::Joint ? 3 : 7;  // Status bits a LIN/CIRC must keep
+  const auto status = [&](const VecX& q) { return p.ik.status_bits(q).value_or(0) & kept; };
+  if (p.spec.target.q && status(*p.spec.target.q) != status(q_start))
     return p.refuse(RcsCode::ConfigurationChange,
                     "the target joints are in another Status than the start (LIN/CIRC keep the "
                     "configuration; use PTP to change it)");

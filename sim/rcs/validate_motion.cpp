@@ -67,7 +67,9 @@ Problem validate_motion(const RobotModel& model, const MotionSpec& spec) {
   Problem e;
   if (spec.type == MotionType::Wait) {
     if (std::isfinite(spec.wait_s) && spec.wait_s >= 0 && spec.wait_s <= SpeedRanges::wait_max) return e;
-    return in_range("s", spec.wait_s, 0, SpeedRanges::wait_max, "s");
+    std::ostringstream s;
+    s << "must be in [0, " << SpeedRanges::wait_max << "] s (got " << spec.wait_s << ")";
+    return FieldProblem{"s", s.str()};
   }
   if ((e = check_target(model, spec.target, ""))) return e;
   if (spec.type == MotionType::Circ && (e = check_target(model, spec.via, "via"))) return e;

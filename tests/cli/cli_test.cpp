@@ -263,6 +263,73 @@ TEST(Cli, DesignFromTheCommandLineAndFromModelGains) {
   EXPECT_EQ(from_file.json()["axes"][5]["source"], "design (model file)");
 }
 
+TEST(Cli, PlanAProgram) {
+  const std::string csv = ::testing::TempDir() + "/plan_" + std::to_string(getpid()) + ".csv";
+  const CliRun r = rds("plan " + kPuma + " --program models/programs/puma_corner.json --out " + csv);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["ok"], true);
+  ASSERT_EQ(j["motions"].size(), 7u);
+  EXPECT_EQ(j["motions"][1]["type"], "LIN");
+  EXPECT_EQ(j["motions"][1]["flyby"], true);
+  EXPECT_EQ(j["motions"][5]["type"], "WAIT");
+  EXPECT_NEAR(j["motions"][5]["end_s"].get<double>() - j["motions"][5]["start_s"].get<double>(), 0.204, 1e-9);
+  for (const auto& axis : j["limit_use"]) {
+    EXPECT_LE(axis["velocity"].get<double>(), 1 + 1e-6);
+    EXPECT_LE(axis["acceleration"].get<double>(), 1 + 1e-6);
+  }
+  std::ifstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("t,q_cmd1,q_cmd2,q_cmd3,q_cmd4,q_cmd5,q_cmd6,qd_cmd1,", 0), 0u) << header;
+  EXPECT_NE(header.find(",qdd_cmd6,x,y,z,A,B,C"), std::string::npos) << header;
+  int rows = 0;
+  double t_prev = -1;
+  while (std::getline(in, line)) {  // one row per IPO cycle, from t = 0
+    const double t = std::stod(line.substr(0, line.find(',')));
+    EXPECT_NEAR(t, t_prev < 0 ? 0.0 : t_prev + 0.012, 1e-9);
+    t_prev = t;
+    ++rows;
+  }
+  EXPECT_EQ(rows, j["samples"].get<int>());
+  EXPECT_NEAR(t_prev, j["duration_s"].get<double>(), 1e-12);
+  std::remove(csv.c_str());
+  // The ramp planner is faster on paper (no jerk limit); the smooth one is what the controller does.
+  const CliRun ramp = rds("plan " + kPuma + " --program models/programs/puma_corner.json --planner ramp");
+  ASSERT_EQ(ramp.exit_code, 0) << ramp.err;
+  EXPECT_LT(ramp.json()["duration_s"].get<double>(), j["duration_s"].get<double>());
+  const CliRun slow = rds("plan " + kPuma + " --program models/programs/puma_corner.json --override 50");
+  ASSERT_EQ(slow.exit_code, 0) << slow.err;
+  EXPECT_GT(slow.json()["duration_s"].get<double>(), 1.9 * j["duration_s"].get<double>());
+}
+
+TEST(Cli, PlanBadAndRefusedPrograms) {
+  const std::string path = ::testing::TempDir() + "/prog_" + std::to_string(getpid()) + ".json";
+  auto write = [&](const std::string& text) { std::ofstream(path) << text; };
+  write(R"({"start": {"joints_deg": [10, 50, -135, 15, 40, -15]},
+            "motions": [{"type": "LIN", "pose": {"xyz_m": [0.7, 0, 0.3], "abc_deg": [0, 60, 0]},
+                         "approx": {"dis_m": 0}}]})");
+  const CliRun bad = rds("plan " + kPuma + " --program " + path);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.err, "error: " + path + ": /motions/0/approx/dis_m: must be in (0, 10] m (got 0)\n");
+  EXPECT_TRUE(bad.out.empty());
+  write(R"({"start": {"joints_deg": [10, 50, -135, 15, 40, -15]},
+            "motions": [{"type": "PTP", "joints_deg": [0, 30, 0, 0, 30, 0]},
+                        {"type": "PTP", "joints_deg": [0, 30, 60, 0, 30, 0]}]})");
+  const CliRun refused = rds("plan " + kPuma + " --program " + path);
+  EXPECT_EQ(refused.exit_code, 1);  // a valid program the robot cannot run: the answer is in the JSON
+  const auto j = refused.json();
+  EXPECT_EQ(j["ok"], false);
+  ASSERT_EQ(j["messages"].size(), 1u);
+  EXPECT_EQ(j["messages"][0]["severity"], "error");
+  EXPECT_EQ(j["messages"][0]["code"], 202);
+  EXPECT_EQ(j["messages"][0]["motion"], 2);
+  EXPECT_EQ(j["messages"][0]["text"].get<std::string>().rfind("motion 2 (PTP): target A3 = 60°", 0), 0u);
+  EXPECT_EQ(j["motions"].size(), 1u);  // planned up to the refused motion
+  EXPECT_EQ(rds("plan " + kPuma + " --program " + path + " --planner fast").exit_code, 2);
+  std::remove(path.c_str());
+}
+
 TEST(Cli, Demo) {
   const CliRun r = rds("demo " + kPuma + " --pose qn");
   ASSERT_EQ(r.exit_code, 0) << r.err;

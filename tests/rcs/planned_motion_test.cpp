@@ -134,6 +134,25 @@ TEST_F(PlannedMotionTest, ConstantOrientationKeepsTheStartOrientation) {
   EXPECT_LT((p->X_end().translation() - X.translation()).norm(), 1e-9);
 }
 
+TEST_F(PlannedMotionTest, JointOrientationInterpolatesTheWristAndPassesItsSingularity) {
+  // The LIN through the wrist singularity that a slerped orientation cannot do (test above), with #JOINT.
+  const VecX a = deg({10, 50, -135, 15, 8, -15}), b = deg({10, 50, -135, 15, -8, -15});
+  MotionSpec spec = lin(tcp_in_world(*m, b));
+  spec.speeds.ori = OriMode::Joint;
+  const auto p = plan(spec, a);
+  ASSERT_TRUE(p) << messages.back().text;
+  const Vec3 x0 = tcp_in_world(*m, a).translation(), x1 = tcp_in_world(*m, b).translation();
+  for (const IpoSample& s : p->samples()) {
+    const Vec3 x = tcp_in_world(*m, s.q).translation(), d = (x1 - x0).normalized();
+    EXPECT_LT(((x - x0) - d * d.dot(x - x0)).norm(), 1e-9);  // the TCP on the line
+    // A4 and A6 stay put, A5 moves linearly with the orientation fraction.
+    EXPECT_NEAR(s.q[3], a[3], 1e-12);
+    EXPECT_NEAR(s.q[5], a[5], 1e-12);
+  }
+  EXPECT_LT((p->q_end() - b).norm(), 1e-9);
+  expect_within_limits(*m, p->samples(), settings.ipo_cycle, true);
+}
+
 TEST_F(PlannedMotionTest, CartesianJointVelocitiesMatchTheJacobian) {
   // The differenced IK velocities are the Jacobian's: J(q)·q̇ = [v; ω] of the path (to the h² error).
   const auto p = plan(lin(shifted(Vec3(-0.1, 0.15, 0.05))), q0);
