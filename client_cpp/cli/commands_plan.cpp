@@ -5,7 +5,9 @@
 
 #include "client_cpp/cli/cli_util.hpp"
 #include "client_cpp/cli/commands.hpp"
+#include "client_cpp/cli/svg_plot.hpp"
 #include "sim/core/pose.hpp"
+#include "sim/kinematics/forward_kinematics.hpp"
 #include "sim/rcs/interpolator.hpp"
 #include "sim/rcs/program_json.hpp"
 
@@ -13,7 +15,7 @@ namespace rds::cli {
 namespace {
 
 struct Args {
-  std::string model, program, planner, out;
+  std::string model, program, planner, out, svg;
   double override_pct = 0;  // 0: the program's
   bool strict = false;
 };
@@ -55,6 +57,54 @@ nlohmann::json limit_json(const RobotModel& m, const std::vector<IpoSample>& sam
   return axes;
 }
 
+// Top and side view of the command TCP path with the programmed points, path speed, joint velocities and
+// accelerations over their limits.
+void write_svg(const std::string& path, const RobotModel& m, const Program& program, const PlanResult& r,
+               const std::string& title) {
+  PlotSeries top{"", {}, {}}, side{"", {}, {}}, speed{"", {}, {}};
+  std::vector<PlotSeries> vel(m.nq), acc(m.nq);
+  const double ipo = program.settings.ipo_cycle;
+  for (size_t k = 0; k < r.samples.size(); ++k) {
+    const IpoSample& s = r.samples[k];
+    const Vec3 p = s.X_WT.translation();
+    top.x.push_back(p.x()), top.y.push_back(p.y());
+    side.x.push_back(p.x()), side.y.push_back(p.z());
+    if (k > 0 && k + 1 < r.samples.size()) {
+      speed.x.push_back(s.t);
+      speed.y.push_back((r.samples[k + 1].X_WT.translation() - r.samples[k - 1].X_WT.translation()).norm() /
+                        (2 * ipo));
+    }
+    for (int i = 0; i < m.nq; ++i) {
+      vel[i].x.push_back(s.t), vel[i].y.push_back(s.qd[i] / m.limits[i].qd_max);
+      acc[i].x.push_back(s.t), acc[i].y.push_back(s.qdd[i] / m.limits[i].qdd_max);
+    }
+  }
+  for (int i = 0; i < m.nq; ++i) {
+    vel[i].label = acc[i].label = m.joint_names[i];
+    vel[i].color = acc[i].color = plot_color(i);
+  }
+  std::vector<PlotMarker> top_points, side_points;
+  for (size_t i = 0; i < program.motions.size() && i < r.timing.size(); ++i) {
+    const Target& t = program.motions[i].target;
+    if (program.motions[i].type == MotionType::Wait || (!t.X_WT && !t.q)) continue;
+    const Vec3 p = t.X_WT ? Vec3(t.X_WT->translation()) : Vec3(tcp_in_world(m, *t.q).translation());
+    const std::string label = "P" + std::to_string(i + 1) + (r.timing[i].flyby ? " (fly-by)" : "");
+    top_points.push_back({p.x(), p.y(), label});
+    side_points.push_back({p.x(), p.z(), label});
+  }
+  std::vector<PlotPanel> panels = {
+      {"TCP path, top view", "x [m]", "y [m]", {top}, top_points, {}, true},
+      {"TCP path, side view", "x [m]", "z [m]", {side}, side_points, {}, true},
+      {"TCP path speed", "t [s]", "|v| [m/s]", {speed}, {}, {}, false},
+      {"joint velocity / its limit", "t [s]", "qd / qd_max", vel, {}, {-1, 1}, false},
+      {"joint acceleration / its limit", "t [s]", "qdd / qdd_max", acc, {}, {-1, 1}, false},
+  };
+  std::ofstream out(path);
+  if (!out) throw UsageError("--svg: cannot write " + path);
+  out << svg_figure(title, panels);
+  if (!out) throw std::runtime_error("--svg: writing " + path + " failed");
+}
+
 void run_plan(const Args& a) {
   const RobotModelPtr m = load_model_or_throw(a.model);
   auto loaded = load_program(a.program, *m);
@@ -92,6 +142,11 @@ void run_plan(const Args& a) {
     write_csv(a.out, *m, r.samples);
     out["trajectory"] = a.out;
   }
+  if (!a.svg.empty()) {
+    write_svg(a.svg, *m, program, r,
+              "rds plan: " + a.program + " (" + (smooth ? "smooth" : "ramp/mixed") + ")");
+    out["plot"] = a.svg;
+  }
   print_json(out);
   if (!r.ok)
     throw std::runtime_error(
@@ -111,6 +166,8 @@ void add_plan_command(CLI::App& app) {
       ->check(CLI::Range(1e-9, 100.0));
   sub->add_flag("--strict", a->strict, "refuse instead of adapting (no speed lowering or fly-by fallback)");
   sub->add_option("--out", a->out, "CSV: t, q_cmd, qd_cmd, qdd_cmd per axis, x, y, z [m], A, B, C [deg]");
+  sub->add_option("--svg", a->svg,
+                  "plot: TCP path (top, side), path speed, joint velocities and accelerations");
   sub->callback([a] { run_plan(*a); });
 }
 

@@ -37,7 +37,8 @@ bool Interpolator::add(const MotionSpec& spec) {
         {Severity::Error, RcsCode::InvalidRequest, motion_name(spec, index) + ": " + bad->text(), index});
     return false;
   }
-  auto planned = PlannedMotion::plan(*model_, ik_, spec, index, q_end_, settings_, messages_);
+  const bool in_blend = spec.approx.any() || (pending_ && pending_->spec().approx.any());
+  auto planned = PlannedMotion::plan(*model_, ik_, spec, index, q_end_, settings_, messages_, in_blend);
   if (!planned) return false;
   const double ipo = settings_.ipo_cycle;
   long c0 = clock_;

@@ -22,6 +22,10 @@ struct Approx {
   std::optional<double> ori_rad;       // C_ORI: ... when the rotation left is ≤ ori [rad]
   std::optional<double> ptp_fraction;  // C_PTP: ... when ≤ fraction·½ of each axis's distance is left
   bool any() const { return dis_m || vel_fraction || ori_rad || ptp_fraction; }
+  static Approx distance(double m) { return {m, {}, {}, {}}; }
+  static Approx velocity(double fraction) { return {{}, fraction, {}, {}}; }
+  static Approx orientation(double rad) { return {{}, {}, rad, {}}; }
+  static Approx ptp(double fraction) { return {{}, {}, {}, fraction}; }
 };
 
 // Speeds and accelerations of one motion (programme defaults, overridden per motion).

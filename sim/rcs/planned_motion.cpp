@@ -20,6 +20,7 @@ struct Planning {
   int index;
   const PlannerSettings& settings;
   std::vector<RcsMessage>& messages;
+  double jerk_scale;  // PTP: 1, or ½ in a blend
 
   std::string name() const { return motion_name(spec, index); }
   std::nullopt_t refuse(RcsCode code, const std::string& what) const {
@@ -90,7 +91,7 @@ std::optional<std::vector<IpoSample>> plan_ptp(const Planning& p, const VecX& q_
   if (!q_target) return std::nullopt;
   const double oa = p.settings.override_acc;
   PtpMotion ptp(p.model, q_start, *q_target, p.spec.speeds.planner,
-                {p.spec.speeds.vel_axis, p.spec.speeds.acc_axis * oa});
+                {p.spec.speeds.vel_axis, p.spec.speeds.acc_axis * oa, p.jerk_scale});
   const int n = p.cycles(ptp.duration() / p.settings.override_speed);
   ptp.stretch_to(n * p.settings.ipo_cycle);
   return sample_ptp(p, ptp, n);
@@ -243,8 +244,8 @@ LimitUse limit_use(const RobotModel& model, const std::vector<IpoSample>& sample
 std::optional<PlannedMotion> PlannedMotion::plan(const RobotModel& model, const InverseKinematics& ik,
                                                  const MotionSpec& spec, int index, const VecX& q_start,
                                                  const PlannerSettings& settings,
-                                                 std::vector<RcsMessage>& messages) {
-  const Planning p{model, ik, spec, index, settings, messages};
+                                                 std::vector<RcsMessage>& messages, bool in_blend) {
+  const Planning p{model, ik, spec, index, settings, messages, in_blend ? 0.5 : 1.0};
   PlannedMotion m;
   m.spec_ = spec;
   m.index_ = index;

@@ -28,11 +28,14 @@ LimitUse limit_use(const RobotModel& model, const std::vector<IpoSample>& sample
 
 class PlannedMotion {
  public:
-  // Plans `spec` (1-based `index`) from rest at q_start; refusals and warnings go to `messages`.
+  // Plans `spec` (1-based `index`) from rest at q_start; refusals and warnings go to `messages`. A PTP
+  // that flies by or is flown into (`in_blend`) gets half its axes' jerk limits: a blend superposes the end
+  // of one profile on the start of the next, so at the seam their jerks add (blend.hpp). LIN/CIRC keep their
+  // Cartesian jerk; their blends are checked against the joint limits like every other sample.
   static std::optional<PlannedMotion> plan(const RobotModel& model, const InverseKinematics& ik,
                                            const MotionSpec& spec, int index, const VecX& q_start,
-                                           const PlannerSettings& settings,
-                                           std::vector<RcsMessage>& messages);
+                                           const PlannerSettings& settings, std::vector<RcsMessage>& messages,
+                                           bool in_blend = false);
 
   const MotionSpec& spec() const { return spec_; }
   int index() const { return index_; }

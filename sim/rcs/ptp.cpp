@@ -7,7 +7,8 @@ PtpMotion::PtpMotion(const RobotModel& model, const VecX& q_start, const VecX& q
     : q_start_(q_start) {
   for (int k = 0; k < model.nq; ++k) {
     const JointLimits& l = model.limits[k];
-    const ProfileLimits lim{l.qd_max * o.velocity, l.qdd_max * o.acceleration, l.qddd_max * o.acceleration};
+    const ProfileLimits lim{l.qd_max * o.velocity, l.qdd_max * o.acceleration,
+                            l.qddd_max * o.acceleration * o.jerk};
     axes_.push_back(Profile::rest_to_rest(kind, q_target[k] - q_start[k], lim));
     if (axes_.back().duration() > duration_) {
       duration_ = axes_.back().duration();

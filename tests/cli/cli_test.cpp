@@ -298,6 +298,15 @@ TEST(Cli, PlanAProgram) {
   const CliRun ramp = rds("plan " + kPuma + " --program models/programs/puma_corner.json --planner ramp");
   ASSERT_EQ(ramp.exit_code, 0) << ramp.err;
   EXPECT_LT(ramp.json()["duration_s"].get<double>(), j["duration_s"].get<double>());
+  const std::string svg = ::testing::TempDir() + "/plan_" + std::to_string(getpid()) + ".svg";
+  const CliRun plot = rds("plan " + kPuma + " --program models/programs/puma_corner.json --svg " + svg);
+  ASSERT_EQ(plot.exit_code, 0) << plot.err;
+  const std::string text = slurp(svg);
+  EXPECT_EQ(text.rfind("<svg ", 0), 0u);
+  for (const char* panel :
+       {"TCP path, top view", "TCP path speed", "joint velocity / its limit", "P2 (fly-by)"})
+    EXPECT_NE(text.find(panel), std::string::npos) << panel;
+  std::remove(svg.c_str());
   const CliRun slow = rds("plan " + kPuma + " --program models/programs/puma_corner.json --override 50");
   ASSERT_EQ(slow.exit_code, 0) << slow.err;
   EXPECT_GT(slow.json()["duration_s"].get<double>(), 1.9 * j["duration_s"].get<double>());

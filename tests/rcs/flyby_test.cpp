@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/rcs/blend.hpp"
+#include "sim/rcs/program_json.hpp"
 #include "tests/rcs/rcs_fixture.hpp"
 
 namespace rds {
@@ -41,7 +42,7 @@ TEST_F(FlybyTest, LinLinStaysInTheZoneAndCutsTheCorner) {
   const Iso3 A = shifted(Vec3(0, 0.15, 0)), B = shifted(Vec3(-0.1, 0.15, 0.1));
   for (const ProfileKind kind : {ProfileKind::Smooth, ProfileKind::Ramp}) {
     const PlanResult exact = run({lin(A), lin(B)}, kind);
-    const PlanResult r = run({lin(A, {.dis_m = zone}), lin(B)}, kind);
+    const PlanResult r = run({lin(A, Approx::distance(zone)), lin(B)}, kind);
     ASSERT_TRUE(r.ok);
     EXPECT_TRUE(r.messages.empty()) << r.messages[0].text;
     ASSERT_EQ(r.timing.size(), 2u);
@@ -54,7 +55,9 @@ TEST_F(FlybyTest, LinLinStaysInTheZoneAndCutsTheCorner) {
       // … every sample is on one of the two lines, or inside the zone around the corner.
       const double off_path = std::min(distance_from_segment(x, X0.translation(), c),
                                        distance_from_segment(x, c, B.translation()));
-      if (off_path > 1e-9) EXPECT_LE((x - c).norm(), zone + 1e-9) << "t = " << s.t;
+      if (off_path > 1e-9) {
+        EXPECT_LE((x - c).norm(), zone + 1e-9) << "t = " << s.t;
+      }
     }
     expect_within_limits(*m, r.samples, settings.ipo_cycle, kind == ProfileKind::Smooth);
     EXPECT_LT((r.samples.back().X_WT.translation() - B.translation()).norm(), 1e-9);
@@ -68,7 +71,7 @@ TEST_F(FlybyTest, LinCircAndCircLinStayInTheZone) {
   const Iso3 A = shifted(Vec3(0, 0.12, 0)), C = shifted(Vec3(-0.06, 0.06, 0)),
              D = shifted(Vec3(-0.01, 0.06, 0));
   const Vec3 via = X0.translation() + Vec3(-0.06 * std::sqrt(0.5), 0.06 + 0.06 * std::sqrt(0.5), 0);
-  const PlanResult r = run({lin(A, {.dis_m = zone}), circ(via, C, {.dis_m = zone}), lin(D)});
+  const PlanResult r = run({lin(A, Approx::distance(zone)), circ(via, C, Approx::distance(zone)), lin(D)});
   ASSERT_TRUE(r.ok) << r.messages.back().text;
   EXPECT_TRUE(r.messages.empty()) << r.messages[0].text;
   EXPECT_TRUE(r.timing[0].flyby);
@@ -92,7 +95,7 @@ TEST_F(FlybyTest, PtpPtpBlendsInJointSpace) {
   const VecX a = deg({-20, 60, -120, 40, 20, 20}), b = deg({-50, 70, -100, 70, 5, 60});
   for (const ProfileKind kind : {ProfileKind::Smooth, ProfileKind::Ramp}) {
     const PlanResult exact = run({ptp(a), ptp(b)}, kind);
-    const PlanResult r = run({ptp(a, {.ptp_fraction = 1.0}), ptp(b)}, kind);
+    const PlanResult r = run({ptp(a, Approx::ptp(1.0)), ptp(b)}, kind);
     ASSERT_TRUE(r.ok);
     for (const RcsMessage& msg : r.messages) EXPECT_EQ(msg.code, RcsCode::FlybyZoneReduced) << msg.text;
     EXPECT_TRUE(r.timing[0].flyby);
@@ -110,7 +113,7 @@ TEST_F(FlybyTest, AnAxisThatReversesLimitsThePtpBlend) {
   // back until every limit holds (smooth: shorter; ramp: the full acceleration at once, so no blend).
   const VecX a = deg({-20, 30, -120, 40, 30, 20}), b = deg({20, 60, -150, -20, 50, -40});
   for (const ProfileKind kind : {ProfileKind::Smooth, ProfileKind::Ramp}) {
-    const PlanResult r = run({ptp(a, {.ptp_fraction = 1.0}), ptp(b)}, kind);
+    const PlanResult r = run({ptp(a, Approx::ptp(1.0)), ptp(b)}, kind);
     ASSERT_TRUE(r.ok);
     ASSERT_EQ(r.messages.size(), 1u);
     EXPECT_EQ(r.messages[0].code,
@@ -126,7 +129,7 @@ TEST_F(FlybyTest, PtpLinAndLinPtpFlyBy) {
   const Iso3 P = tcp_in_world(*m, start_lin);
   Iso3 L = P;
   L.translation() += Vec3(0, 0.15, 0.05);
-  const PlanResult r = run({ptp(start_lin, {.ptp_fraction = 0.5}), lin(L, {.dis_m = 0.03}), ptp(q0)});
+  const PlanResult r = run({ptp(start_lin, Approx::ptp(0.5)), lin(L, Approx::distance(0.03)), ptp(q0)});
   ASSERT_TRUE(r.ok) << r.messages.back().text;
   for (const RcsMessage& msg : r.messages) EXPECT_EQ(msg.severity, Severity::Warning) << msg.text;
   EXPECT_TRUE(r.timing[0].flyby);
@@ -136,9 +139,31 @@ TEST_F(FlybyTest, PtpLinAndLinPtpFlyBy) {
   expect_within_limits(*m, r.samples, settings.ipo_cycle, true);
 }
 
+TEST_F(FlybyTest, TheShippedProgramsAreFasterWithFlyByThanWithExactStops) {
+  // The examples through the whole planner: every fly-by of models/programs/ happens, within every limit,
+  // and saves cycle time over the same program with exact stops (a PTP in a blend runs with half its
+  // jerk limits, which costs time; the blends must more than pay for it).
+  for (const auto& [model_file, program_file] :
+       {std::pair{"puma560.json", "puma_corner.json"}, std::pair{"kr16.json", "kr16_pick_place.json"}}) {
+    const RobotModelPtr model = test::load(model_file);
+    auto program = load_program(std::string(RDS_SOURCE_DIR) + "/models/programs/" + program_file, *model);
+    ASSERT_TRUE(program.ok()) << program.error();
+    const PlanResult flyby = plan_program(model, *program);
+    ASSERT_TRUE(flyby.ok);
+    for (const RcsMessage& msg : flyby.messages) ADD_FAILURE() << program_file << ": " << msg.text;
+    for (size_t i = 0; i < flyby.timing.size(); ++i)
+      EXPECT_EQ(flyby.timing[i].flyby, program->motions[i].approx.any())
+          << program_file << " motion " << i + 1;
+    expect_within_limits(*model, flyby.samples, program->settings.ipo_cycle, true);
+    for (MotionSpec& s : program.value().motions) s.approx = {};
+    const PlanResult exact = plan_program(model, *program);
+    EXPECT_LT(flyby.duration(), exact.duration() - 0.3) << program_file;
+  }
+}
+
 TEST_F(FlybyTest, ZoneLargerThanHalfASegmentFallsBackToAnExactStop) {
   const Iso3 A = shifted(Vec3(0, 0.03, 0)), B = shifted(Vec3(-0.1, 0.03, 0));
-  const PlanResult r = run({lin(A, {.dis_m = 0.02}), lin(B)});  // 20 mm zone on a 30 mm line
+  const PlanResult r = run({lin(A, Approx::distance(0.02)), lin(B)});  // 20 mm zone on a 30 mm line
   ASSERT_TRUE(r.ok);
   ASSERT_EQ(test::RcsTest::codes(r.messages), std::vector<RcsCode>{RcsCode::FlybyNotPossible});
   EXPECT_NE(
@@ -149,7 +174,7 @@ TEST_F(FlybyTest, ZoneLargerThanHalfASegmentFallsBackToAnExactStop) {
   EXPECT_FALSE(r.timing[0].flyby);
   EXPECT_LT(closest(r, A.translation()), 1e-9);  // stops on the corner
   settings.strict = true;                        // the paper's RCS module: an error
-  const PlanResult strict = run({lin(A, {.dis_m = 0.02}), lin(B)});
+  const PlanResult strict = run({lin(A, Approx::distance(0.02)), lin(B)});
   EXPECT_FALSE(strict.ok);
   EXPECT_EQ(strict.messages.back().code, RcsCode::FlybyImpossibleStrict);
 }
@@ -157,7 +182,7 @@ TEST_F(FlybyTest, ZoneLargerThanHalfASegmentFallsBackToAnExactStop) {
 TEST_F(FlybyTest, VelocityFlybyOnAVeryShortLineIsNotPossible) {
   // Section 8.1 of the paper: a 5 mm line never reaches half the programmed 0.3 m/s.
   const Iso3 A = shifted(Vec3(0, 0.1, 0)), B = shifted(Vec3(0, 0.105, 0)), C = shifted(Vec3(-0.1, 0.105, 0));
-  const PlanResult r = run({lin(A, {.vel_fraction = 0.5}), lin(B, {.vel_fraction = 0.5}), lin(C)});
+  const PlanResult r = run({lin(A, Approx::velocity(0.5)), lin(B, Approx::velocity(0.5)), lin(C)});
   ASSERT_TRUE(r.ok);
   EXPECT_TRUE(r.timing[0].flyby);   // the long line flies into the short one …
   EXPECT_FALSE(r.timing[1].flyby);  // … which cannot fly by itself
@@ -168,7 +193,7 @@ TEST_F(FlybyTest, VelocityFlybyOnAVeryShortLineIsNotPossible) {
 
 TEST_F(FlybyTest, NeedsTheNextMotionBeforeTheBlend) {
   Interpolator ip(m, settings, q0);
-  ASSERT_TRUE(ip.add(lin(shifted(Vec3(0, 0.15, 0)), {.dis_m = 0.02})));
+  ASSERT_TRUE(ip.add(lin(shifted(Vec3(0, 0.15, 0)), Approx::distance(0.02))));
   IpoSample s;
   int emitted = 0;
   IpoStatus st;
@@ -186,7 +211,7 @@ TEST_F(FlybyTest, NeedsTheNextMotionBeforeTheBlend) {
   EXPECT_EQ(st, IpoStatus::Final);
   EXPECT_EQ(ip.next(s), IpoStatus::Idle);
   // The last motion asks for fly-by but nothing follows: finish() turns it into an exact stop with a warning.
-  ASSERT_TRUE(ip.add(lin(shifted(Vec3(-0.1, 0, 0)), {.dis_m = 0.02})));
+  ASSERT_TRUE(ip.add(lin(shifted(Vec3(-0.1, 0, 0)), Approx::distance(0.02))));
   while (ip.next(s) == IpoStatus::Ok) {
   }
   ip.finish();

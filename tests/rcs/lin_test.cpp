@@ -56,7 +56,9 @@ TEST_F(CartesianTest, StaysOnTheLineInTheStartConfiguration) {
       // Orientation: a rotation about the one fixed axis, by the rotation profile's fraction of the angle.
       EXPECT_LT(rotation_error(lin->pose(t).linear(), X.linear()).norm(), 1e-9);
       const Vec3 turned = rotation_error(X.linear(), X0.linear());
-      if (turned.norm() > 1e-6) EXPECT_LT(turned.normalized().cross(Vec3(1, 1, 0).normalized()).norm(), 1e-6);
+      if (turned.norm() > 1e-6) {
+        EXPECT_LT(turned.normalized().cross(Vec3(1, 1, 0).normalized()).norm(), 1e-6);
+      }
       EXPECT_EQ(*ik.status_bits(q), *ik.status_bits(q0));
     }
     EXPECT_LT((tcp_in_world(*m, q).translation() - X1.translation()).norm(), 1e-9);
