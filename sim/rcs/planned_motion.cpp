@@ -97,10 +97,10 @@ std::optional<std::vector<IpoSample>> plan_ptp(const Planning& p, const VecX& q_
   return sample_ptp(p, ptp, n);
 }
 
-std::optional<Iso3> cartesian_target(const Planning& p, const Target& target) {
+std::optional<Iso3> cartesian_target(const Planning& p, const Target& target, const char* what) {
   if (target.X_WT) return *target.X_WT;
   if (const std::string why = beyond_limits(p.model, *target.q); !why.empty())
-    return p.refuse(RcsCode::TargetBeyondLimits, "target " + why);
+    return p.refuse(RcsCode::TargetBeyondLimits, std::string(what) + " " + why);
   return tcp_in_world(p.model, *target.q);
 }
 
@@ -137,7 +137,7 @@ std::optional<VecX> joint_mode_target(const Planning& p, const VecX& q_start, co
 // acceleration by 1/k², jerk by 1/k³ — so one stretch by LimitUse::stretch() suffices up to sampling.
 std::optional<std::vector<IpoSample>> plan_cartesian(const Planning& p, const VecX& q_start,
                                                      std::optional<CartesianMotion>& cart) {
-  const auto X1 = cartesian_target(p, p.spec.target);
+  const auto X1 = cartesian_target(p, p.spec.target, "target");
   if (!X1) return std::nullopt;
   const MotionSpeeds& sp = p.spec.speeds;
   const double oa = p.settings.override_acc;
@@ -148,7 +148,7 @@ std::optional<std::vector<IpoSample>> plan_cartesian(const Planning& p, const Ve
   if (p.spec.type == MotionType::Lin) {
     made = CartesianMotion::lin(X0, *X1, sp.planner, lim, sp.ori);
   } else {
-    const auto via = cartesian_target(p, p.spec.via);
+    const auto via = cartesian_target(p, p.spec.via, "via");
     if (!via) return std::nullopt;
     made = CartesianMotion::circ(X0, via->translation(), *X1, sp.planner, lim, sp.ori);
   }

@@ -54,6 +54,19 @@ TEST_F(PlannedMotionTest, TargetsBeyondLimitsOrReachAreRefusedNamingMotionAndAxi
   EXPECT_NE(messages.back().text.find(" at t = "), std::string::npos) << messages.back().text;
 }
 
+TEST_F(PlannedMotionTest, CircGeometryErrorsAreMessages) {
+  MotionSpec colinear = circ(X0.translation() + Vec3(0, 0.05, 0), shifted(Vec3(0, 0.1, 0)));
+  EXPECT_FALSE(plan(colinear, q0));
+  ASSERT_EQ(messages.size(), 1u);
+  EXPECT_EQ(messages[0].code, RcsCode::InvalidGeometry);
+  EXPECT_EQ(messages[0].text, "motion 1 (CIRC): start, auxiliary point and target are colinear (no circle)");
+  MotionSpec via_beyond = circ(Vec3::Zero(), shifted(Vec3(0, 0.1, 0)));
+  via_beyond.via = Target{deg({0, 30, 60, 0, 0, 0}), std::nullopt, std::nullopt, std::nullopt};
+  EXPECT_FALSE(plan(via_beyond, q0));
+  EXPECT_EQ(messages.back().code, RcsCode::TargetBeyondLimits);
+  EXPECT_EQ(messages.back().text.rfind("motion 1 (CIRC): via A3 = 60°", 0), 0u) << messages.back().text;
+}
+
 TEST_F(PlannedMotionTest, LinIntoAnotherConfigurationIsRefused) {
   // The same TCP pose in the elbow-down configuration: a LIN cannot get there (it keeps its Status).
   IkRequest req;
