@@ -12,12 +12,6 @@ namespace {
 
 constexpr double kEps = 1e-12;
 
-std::string format(const char* fmt, double a, double b = 0) {
-  char text[240];
-  std::snprintf(text, sizeof text, fmt, a, b);
-  return text;
-}
-
 double programmed_speed(const PlannedMotion& m, const PlannerSettings& s) {
   return m.spec().speeds.vel_cp * s.override_speed;
 }
@@ -54,8 +48,8 @@ std::string zone_misfit(const PlannedMotion& A, const PlannedMotion& B, const Pl
   const Approx& ap = A.spec().approx;
   auto too_big = [](const char* what, double zone, double half, const PlannedMotion& m, double unit,
                     const char* u) {
-    return std::string(what) + format(" = %.4g", zone * unit) + u + " is more than half of " +
-           motion_name(m.spec(), m.index()) + format(" (%.4g", half * unit) + u + ")";
+    return std::string(what) + format_text(" = %.4g", zone * unit) + u + " is more than half of " +
+           motion_name(m.spec(), m.index()) + format_text(" (%.4g", half * unit) + u + ")";
   };
   for (const PlannedMotion* m : {&A, &B}) {
     if (!m->cartesian()) continue;
@@ -69,7 +63,7 @@ std::string zone_misfit(const PlannedMotion& A, const PlannedMotion& B, const Pl
     double peak = 0;
     for (int k = 0; k <= A.cycles(); ++k) peak = std::max(peak, A.cartesian()->path_speed(k * s.ipo_cycle));
     if (peak < *ap.vel_fraction * programmed_speed(A, s))
-      return format(
+      return format_text(
           "the path speed peaks at %.3g m/s, below C_VEL = %.3g %% of the programmed speed: the "
           "motion is too short for velocity fly-by",
           peak, *ap.vel_fraction * 100);
@@ -88,9 +82,11 @@ std::string check_limits(const RobotModel& model, const PlannedMotion& A, const 
       A.spec().speeds.planner == ProfileKind::Smooth && B.spec().speeds.planner == ProfileKind::Smooth;
   const LimitUse u = limit_use(model, seam, ipo, smooth);
   constexpr double tol = 1 + 1e-9;
-  if (u.v > tol) return model.joint_names[u.axis_v] + format(" would need %.3g× its velocity limit", u.v);
-  if (u.a > tol) return model.joint_names[u.axis_a] + format(" would need %.3g× its acceleration limit", u.a);
-  if (u.j > tol) return model.joint_names[u.axis_j] + format(" would need %.3g× its jerk limit", u.j);
+  if (u.v > tol)
+    return model.joint_names[u.axis_v] + format_text(" would need %.3g× its velocity limit", u.v);
+  if (u.a > tol)
+    return model.joint_names[u.axis_a] + format_text(" would need %.3g× its acceleration limit", u.a);
+  if (u.j > tol) return model.joint_names[u.axis_j] + format_text(" would need %.3g× its jerk limit", u.j);
   return {};
 }
 

@@ -8,15 +8,7 @@
 #include "sim/kinematics/jacobian.hpp"
 
 namespace rds {
-namespace {
-
-std::string format(const char* fmt, double a, double b = 0) {
-  char text[200];
-  std::snprintf(text, sizeof text, fmt, a, b);
-  return text;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 CartesianSampler::CartesianSampler(const RobotModel& model, const InverseKinematics& ik, const VecX& q_start,
                                    std::optional<WristInterpolation> wrist)
@@ -91,21 +83,22 @@ std::optional<SampleFault> CartesianSampler::check_singularity(const IkSolution&
   if (s.near_wrist && closer(m.wrist_rad, start_ ? start_->wrist_rad : 0))
     return SampleFault{RcsCode::SingularityOnPath,
                        "passes the wrist singularity (" + model_.joint_names[4] +
-                           format(" %.3g° from axes 4 and 6 colinear)", m.wrist_rad * kRadToDeg)};
+                           format_text(" %.3g° from axes 4 and 6 colinear)", m.wrist_rad * kRadToDeg)};
   if (s.near_elbow && closer(m.elbow_rad, start_ ? start_->elbow_rad : 0))
     return SampleFault{RcsCode::SingularityOnPath,
                        "passes the elbow singularity (" + model_.joint_names[2] +
-                           format(" %.3g° from the arm stretched or folded)", m.elbow_rad * kRadToDeg)};
+                           format_text(" %.3g° from the arm stretched or folded)", m.elbow_rad * kRadToDeg)};
   if (s.near_shoulder && closer(m.shoulder_m, start_ ? start_->shoulder_m : 0))
-    return SampleFault{RcsCode::SingularityOnPath, "passes the shoulder singularity (wrist centre" +
-                                                       format(" %.3g mm from axis ", m.shoulder_m * 1e3) +
-                                                       model_.joint_names[0] + ")"};
+    return SampleFault{RcsCode::SingularityOnPath,
+                       "passes the shoulder singularity (wrist centre" +
+                           format_text(" %.3g mm from axis ", m.shoulder_m * 1e3) + model_.joint_names[0] +
+                           ")"};
   return std::nullopt;
 }
 
 std::optional<SampleFault> CartesianSampler::sample(const PoseFunction& pose, double t, IpoSample& out) {
   auto at = [&](std::optional<SampleFault> f) {
-    f->what += format(" at t = %.4g s", t);
+    f->what += format_text(" at t = %.4g s", t);
     return f;
   };
   Iso3 X = pose(t);
@@ -115,10 +108,11 @@ std::optional<SampleFault> CartesianSampler::sample(const PoseFunction& pose, do
   // A configuration crossing inside one cycle shows as a jump (A4/A6 by π at the wrist, A1 at the shoulder).
   Eigen::Index k;
   if ((q - prev_).cwiseAbs().maxCoeff(&k) > kPi / 2)
-    return at(SampleFault{RcsCode::SingularityOnPath,
-                          model_.joint_names[k] + format(" would turn by %.0f° within one cycle: the path "
-                                                         "crosses a singularity",
-                                                         std::fabs(q[k] - prev_[k]) * kRadToDeg)});
+    return at(
+        SampleFault{RcsCode::SingularityOnPath,
+                    model_.joint_names[k] + format_text(" would turn by %.0f° within one cycle: the path "
+                                                        "crosses a singularity",
+                                                        std::fabs(q[k] - prev_[k]) * kRadToDeg)});
   if (wrist_)
     X = tcp_in_world(model_, q);  // the orientation results from the wrist joints
   else if (auto f = check_singularity(info))

@@ -37,4 +37,7 @@ struct RcsMessage {
 
 const char* severity_name(Severity s);
 
+// printf-style text with up to three numbers, for message texts ("%.3g× its velocity limit").
+std::string format_text(const char* fmt, double a, double b = 0, double c = 0);
+
 }  // namespace rds

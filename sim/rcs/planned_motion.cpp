@@ -35,17 +35,11 @@ struct Planning {
   }
 };
 
-std::string format(const char* fmt, double a, double b = 0, double c = 0) {
-  char text[240];
-  std::snprintf(text, sizeof text, fmt, a, b, c);
-  return text;
-}
-
 std::string beyond_limits(const RobotModel& m, const VecX& q) {
   for (int k = 0; k < m.nq; ++k)
     if (q[k] < m.limits[k].q_min || q[k] > m.limits[k].q_max)
-      return m.joint_names[k] + format(" = %.4g° is outside its limits [%.4g°, %.4g°]", q[k] * kRadToDeg,
-                                       m.limits[k].q_min * kRadToDeg, m.limits[k].q_max * kRadToDeg);
+      return m.joint_names[k] + format_text(" = %.4g° is outside its limits [%.4g°, %.4g°]", q[k] * kRadToDeg,
+                                            m.limits[k].q_min * kRadToDeg, m.limits[k].q_max * kRadToDeg);
   return {};
 }
 
@@ -191,12 +185,12 @@ std::optional<std::vector<IpoSample>> plan_cartesian(const Planning& p, const Ve
     const int axis = by_v ? worst.axis_v : by_a ? worst.axis_a : worst.axis_j;
     const char* what = by_v ? "velocity" : by_a ? "acceleration" : "jerk";
     const double need = by_v ? worst.v : by_a ? worst.a : worst.j;
-    const std::string text = p.model.joint_names[axis] + format(" would need %.3g× its ", need) + what +
+    const std::string text = p.model.joint_names[axis] + format_text(" would need %.3g× its ", need) + what +
                              " limit at the programmed speed";
     if (p.settings.strict) return p.refuse(RcsCode::JointSpeedExceeded, text);
     p.warn(RcsCode::PathSpeedLowered,
-           text + format(": the whole motion is slowed to %.3g× speed (%.4g s instead of %.4g s)",
-                         programmed / cm.duration(), cm.duration(), programmed));
+           text + format_text(": the whole motion is slowed to %.3g× speed (%.4g s instead of %.4g s)",
+                              programmed / cm.duration(), cm.duration(), programmed));
   }
   const int kept = sp.ori == OriMode::Joint ? 3 : 7;  // Status bits a LIN/CIRC must keep
   const auto status = [&](const VecX& q) { return p.ik.status_bits(q).value_or(0) & kept; };
@@ -286,18 +280,6 @@ double PlannedMotion::axis_fraction_done(int k) const {
 std::string motion_name(const MotionSpec& spec, int index) {
   static const char* const names[] = {"PTP", "LIN", "CIRC", "WAIT"};
   return "motion " + std::to_string(index) + " (" + names[static_cast<int>(spec.type)] + ")";
-}
-
-const char* severity_name(Severity s) {
-  switch (s) {
-    case Severity::Info:
-      return "info";
-    case Severity::Warning:
-      return "warning";
-    case Severity::Error:
-      return "error";
-  }
-  return "?";
 }
 
 }  // namespace rds
