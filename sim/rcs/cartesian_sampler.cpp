@@ -8,8 +8,6 @@
 #include "sim/kinematics/jacobian.hpp"
 
 namespace rds {
-namespace {}  // namespace
-
 CartesianSampler::CartesianSampler(const RobotModel& model, const InverseKinematics& ik, const VecX& q_start,
                                    std::optional<WristInterpolation> wrist)
     : model_(model), ik_(ik), status_(ik.status_bits(q_start)), prev_(q_start), wrist_(std::move(wrist)) {
