@@ -21,7 +21,7 @@ nlohmann::json poles_json(const auto& poles) {
   return out;
 }
 
-nlohmann::json design_json(int axis, const AxisPlant& plant, const AxisDesign& d, const char* source) {
+nlohmann::json design_json(int axis, const AxisPlant& plant, const AxisDesign& d, const std::string& source) {
   return {{"axis", axis},
           {"source", source},
           {"J_kgm2", plant.J},
@@ -45,32 +45,16 @@ void run_design(const Args& a) {
   const RobotModelPtr m = load_model_or_throw(a.model);
   if (a.axis < 0 || a.axis > m->nq)
     throw UsageError("--axis: must be 1.." + std::to_string(m->nq) + ", got " + std::to_string(a.axis));
-  const bool cli_choice = !std::isnan(a.zeta) || !std::isnan(a.n_T) || !std::isnan(a.s_p);
+  const DesignOverride choice{a.zeta, a.n_T, a.s_p};
   nlohmann::json axes = nlohmann::json::array();
   for (int k = 0; k < m->nq; ++k) {
     if (a.axis != 0 && k != a.axis - 1) continue;
-    const AxisControl& c = m->control[k];
     const AxisPlant plant = axis_plant(*m, k, a.inertia == "home", m->home);
-    const std::string where = "axis " + m->joint_names[k] + ": ";
-    if (c.has_gains && !cli_choice) {  // explicit gains in the file win over its design choices
-      auto d = analyse_gains(plant, {c.K_PP, c.K_P, c.K_I});
-      if (!d) throw UsageError(where + d.error());
-      axes.push_back(design_json(k + 1, plant, *d, "gains from the model file"));
-      continue;
-    }
-    DesignChoice choice;
-    choice.zeta = !std::isnan(a.zeta) ? a.zeta : c.zeta.value_or(0.5);
-    choice.n_T = !std::isnan(a.n_T) ? a.n_T : c.n_T.value_or(NAN);
-    choice.s_p = !std::isnan(a.s_p) ? a.s_p : c.s_p.value_or(NAN);
-    const std::string pointer = "/joints/" + std::to_string(k) + "/control/";
-    if (std::isnan(choice.n_T))
-      throw UsageError(where + "no n_T: give --nT or " + pointer + "n_T in the model");
-    if (std::isnan(choice.s_p))
-      throw UsageError(where + "no s_p: give --sp or " + pointer + "s_p_per_s in the model");
-    auto d = design_axis(plant, choice);
-    if (!d) throw UsageError(where + d.error());
+    auto d = model_axis_design(*m, k, plant, choice);
+    if (!d) throw UsageError(d.error());
     axes.push_back(
-        design_json(k + 1, plant, *d, cli_choice ? "design (command line)" : "design (model file)"));
+        design_json(k + 1, plant, d->design,
+                    d->source == "design (overridden)" ? std::string("design (command line)") : d->source));
   }
   print_json({{"axes", axes},
               {"inertia", a.inertia == "home" ? "J = J_m + H_kk(home)/i² (motor side, link at home)"

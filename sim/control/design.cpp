@@ -129,4 +129,36 @@ AxisPlant axis_plant(const RobotModel& model, int axis, bool with_link, const Ve
   return p;
 }
 
+Expected<ModelAxisDesign> model_axis_design(const RobotModel& model, int k, const AxisPlant& plant,
+                                            const DesignOverride& o) {
+  const AxisControl& c = model.control[k];
+  const std::string where = "axis " + model.joint_names[k] + ": ";
+  if (c.has_gains && !o.any()) {  // explicit gains in the file win over its design choices
+    auto d = analyse_gains(plant, {c.K_PP, c.K_P, c.K_I});
+    if (!d) return Error{where + d.error()};
+    return ModelAxisDesign{*d, "gains from the model file"};
+  }
+  DesignChoice choice;
+  choice.zeta = !std::isnan(o.zeta) ? o.zeta : c.zeta.value_or(0.5);
+  choice.n_T = !std::isnan(o.n_T) ? o.n_T : c.n_T.value_or(NAN);
+  choice.s_p = !std::isnan(o.s_p) ? o.s_p : c.s_p.value_or(NAN);
+  const std::string pointer = "/joints/" + std::to_string(k) + "/control/";
+  if (std::isnan(choice.n_T)) return Error{where + "no n_T: give " + pointer + "n_T in the model (or --nT)"};
+  if (std::isnan(choice.s_p))
+    return Error{where + "no s_p: give " + pointer + "s_p_per_s in the model (or --sp)"};
+  auto d = design_axis(plant, choice);
+  if (!d) return Error{where + d.error()};
+  return ModelAxisDesign{*d, o.any() ? "design (overridden)" : "design (model file)"};
+}
+
+Expected<std::vector<CascadeGains>> model_gains(const RobotModel& model) {
+  std::vector<CascadeGains> gains;
+  for (int k = 0; k < model.nq; ++k) {
+    auto d = model_axis_design(model, k, axis_plant(model, k, true, model.home));
+    if (!d) return Error{d.error()};
+    gains.push_back(d->design.gains);
+  }
+  return gains;
+}
+
 }  // namespace rds

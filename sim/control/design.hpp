@@ -4,8 +4,10 @@
 // (g/i)/(T·s + 1) with g = 1/D, T = J/D (3, 4); J and D are motor-side values (docs/control.md says which).
 // PI speed loop G_PI = i·K_P·(K_I + s)/s (5) → T_v(s) (8); P position loop K_PP → T_P(s) (21).
 #include <array>
+#include <cmath>
 #include <complex>
 #include <string>
+#include <vector>
 
 #include "sim/core/expected.hpp"
 #include "sim/model/robot_model.hpp"
@@ -56,5 +58,25 @@ std::array<std::complex<double>, 3> position_loop_poles(double omega_n, double z
 // The plant of axis k for the design: J = J_m + H_kk(q_ref)/i² (the link inertia the motor sees at q_ref,
 // without the armature) when with_link, else J_m alone; D = B_m (motor side).
 AxisPlant axis_plant(const RobotModel& model, int axis, bool with_link, const VecX& q_ref);
+
+// Per-field choices that override the model file's (NaN: take the model's).
+struct DesignOverride {
+  double zeta = NAN, n_T = NAN, s_p = NAN;
+  bool any() const { return !std::isnan(zeta) || !std::isnan(n_T) || !std::isnan(s_p); }
+};
+
+struct ModelAxisDesign {
+  AxisDesign design;
+  std::string source;  // "gains from the model file", "design (model file)", "design (overridden)"
+};
+
+// Axis k as its machine data says: the file's explicit gains (analysed) unless overrides are given, else its
+// design choices (ζ defaults to 0.5) with the overrides applied. Fails with "axis A2: …" naming the missing
+// field by its JSON pointer, or the design inequality that fails.
+Expected<ModelAxisDesign> model_axis_design(const RobotModel& model, int axis, const AxisPlant& plant,
+                                            const DesignOverride& overrides = {});
+
+// The gains of every axis from the model file, the plant with the link at home (what a session runs).
+Expected<std::vector<CascadeGains>> model_gains(const RobotModel& model);
 
 }  // namespace rds

@@ -256,7 +256,7 @@ TEST(Cli, DesignFromTheCommandLineAndFromModelGains) {
   EXPECT_EQ(bad.err.rfind("error: axis A1: s_p must lie in (0, K_I) = (0, ", 0), 0u) << bad.err;
   const CliRun missing = rds("design --model models/planar2.json");  // planar2 carries no control data
   EXPECT_EQ(missing.exit_code, 2);
-  EXPECT_EQ(missing.err, "error: axis J1: no n_T: give --nT or /joints/0/control/n_T in the model\n");
+  EXPECT_EQ(missing.err, "error: axis J1: no n_T: give /joints/0/control/n_T in the model (or --nT)\n");
   const CliRun from_file = rds("design " + kPuma);  // the Puma file carries design choices for every axis
   ASSERT_EQ(from_file.exit_code, 0) << from_file.err;
   EXPECT_EQ(from_file.json()["axes"].size(), 6u);
