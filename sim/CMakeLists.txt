@@ -23,3 +23,7 @@ add_library(rds_rcs rcs/profile.cpp rcs/ptp.cpp rcs/lin.cpp rcs/cartesian_sample
                     rcs/blend.cpp rcs/interpolator.cpp rcs/validate_motion.cpp rcs/program_json.cpp
                     rcs/fine_interpolation.cpp rcs/messages.cpp)
 target_link_libraries(rds_rcs PUBLIC rds_kinematics PRIVATE nlohmann_json::nlohmann_json)
+
+# session: one virtual controller = interpolator + cascade + dynamics (the RRS services' core).
+add_library(rds_session session/session.cpp)
+target_link_libraries(rds_session PUBLIC rds_rcs rds_control)

@@ -1,0 +1,186 @@
+#include "sim/session/session.hpp"
+
+#include <cmath>
+
+#include "sim/control/design.hpp"
+#include "sim/dynamics/backend.hpp"
+#include "sim/kinematics/forward_kinematics.hpp"
+#include "sim/rcs/fine_interpolation.hpp"
+#include "sim/rcs/validate_motion.hpp"
+
+namespace rds {
+
+const char* rrs_status_name(RrsStatus s) {
+  switch (s) {
+    case RrsStatus::Ok:
+      return "ok";
+    case RrsStatus::FinalStep:
+      return "final step";
+    case RrsStatus::NeedMoreData:
+      return "need more data";
+    case RrsStatus::WrongState:
+      return "wrong state";
+    case RrsStatus::InvalidArgument:
+      return "invalid argument";
+    case RrsStatus::MotionRefused:
+      return "motion refused";
+    case RrsStatus::Diverged:
+      return "diverged";
+  }
+  return "?";
+}
+
+Expected<std::unique_ptr<Session>> Session::initialize(RobotModelPtr model, const SessionOptions& o) {
+  if (!model) return Error{"INITIALIZE: no robot model"};
+  if (o.dynamics != "ode" && o.dynamics != "reference" && o.dynamics != "none")
+    return Error{"INITIALIZE: dynamics must be \"ode\", \"reference\" or \"none\" (got \"" + o.dynamics +
+                 "\")"};
+  if (auto bad = validate_settings(o.planner)) return Error{"INITIALIZE: " + bad->text()};
+  const double n = o.planner.ipo_cycle / o.substep;
+  if (!(o.substep > 0) || n < 1 || std::fabs(n - std::round(n)) > 1e-9 * n)
+    return Error{"INITIALIZE: the IPO cycle (" + std::to_string(o.planner.ipo_cycle) +
+                 " s) must be a whole multiple of the substep (" + std::to_string(o.substep) + " s)"};
+  if (!(o.following_error_max >= 0) || !std::isfinite(o.following_error_max))
+    return Error{"INITIALIZE: following_error_max must be ≥ 0 rad (0: from the machine data)"};
+  std::vector<CascadeGains> gains;
+  if (o.dynamics != "none") {  // a kinematic-only RCS module has no controller
+    auto g = model_gains(*model);
+    if (!g) return Error{"INITIALIZE: " + g.error()};
+    gains = std::move(g).value();
+  }
+  std::unique_ptr<Session> s(new Session(std::move(model), o, std::move(gains)));
+  s->substeps_ = static_cast<int>(std::lround(n));
+  if (o.dynamics != "none") {
+    auto d = make_dynamics(o.dynamics, s->model_);
+    if (!d) return Error{"INITIALIZE: " + d.error()};
+    s->dynamics_ = std::move(d).value();
+  }
+  return s;
+}
+
+Session::Session(RobotModelPtr model, const SessionOptions& options, std::vector<CascadeGains> gains)
+    : model_(std::move(model)), options_(options), gains_(std::move(gains)) {}
+
+RrsStatus Session::fail(RrsStatus s, const std::string& text) {
+  messages_.push_back({Severity::Error, RcsCode::InvalidRequest, text, 0});
+  return s;
+}
+
+void Session::collect_messages() {
+  const auto& all = interpolator_->messages();
+  for (; seen_ < all.size(); ++seen_) messages_.push_back(all[seen_]);
+}
+
+RrsStatus Session::set_initial_position(const VecX& q) {
+  const RobotModel& m = *model_;
+  if (q.size() != m.nq || !q.allFinite())
+    return fail(RrsStatus::InvalidArgument,
+                "SET_INITIAL_POSITION: needs " + std::to_string(m.nq) + " finite joint values");
+  for (int k = 0; k < m.nq; ++k)
+    if (q[k] < m.limits[k].q_min || q[k] > m.limits[k].q_max)
+      return fail(RrsStatus::InvalidArgument,
+                  "SET_INITIAL_POSITION: " + m.joint_names[k] + " is outside its position limits");
+  interpolator_ = std::make_unique<Interpolator>(model_, options_.planner, q);
+  seen_ = 0;
+  last_ = {0.0, q, VecX::Zero(m.nq), VecX::Zero(m.nq), tcp_in_world(m, q), 0};
+  diverged_ = false;
+  if (dynamics_) {
+    RobotState start;
+    start.q = q;
+    start.qd = VecX::Zero(m.nq);
+    VecX limit = VecX::Constant(m.nq, options_.following_error_max);
+    for (int k = 0; k < m.nq && options_.following_error_max == 0; ++k)
+      limit[k] = 2 * m.limits[k].qd_max / gains_[k].K_PP;
+    loop_ = std::make_unique<ClosedLoop>(model_, *dynamics_, cascade_params(m, gains_), start, limit);
+  }
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::set_next_target(const MotionSpec& motion) {
+  if (!interpolator_) return fail(RrsStatus::WrongState, "SET_NEXT_TARGET before SET_INITIAL_POSITION");
+  if (diverged_)
+    return fail(RrsStatus::WrongState,
+                "SET_NEXT_TARGET: the simulation diverged; set the initial position again");
+  const bool ok = interpolator_->add(motion);
+  collect_messages();
+  return ok ? RrsStatus::Ok : RrsStatus::MotionRefused;
+}
+
+void Session::finish_program() {
+  if (!interpolator_) return;
+  interpolator_->finish();
+  collect_messages();
+}
+
+std::optional<RcsMessage> Session::get_message() {
+  if (messages_.empty()) return std::nullopt;
+  RcsMessage m = std::move(messages_.front());
+  messages_.pop_front();
+  return m;
+}
+
+RrsStatus Session::get_next_step(StepOutput& out) {
+  if (!interpolator_) return fail(RrsStatus::WrongState, "GET_NEXT_STEP before SET_INITIAL_POSITION");
+  if (diverged_)
+    return fail(RrsStatus::WrongState,
+                "GET_NEXT_STEP: the simulation diverged; set the initial position again");
+  IpoSample next;
+  const IpoStatus st = interpolator_->next(next);
+  collect_messages();
+  RrsStatus status = RrsStatus::Ok;
+  if (st == IpoStatus::NeedMoreData) {
+    status = RrsStatus::NeedMoreData;
+    next = last_;                      // no step: report where things are
+  } else if (st == IpoStatus::Idle) {  // standing at the last target: hold it for one more cycle
+    next = last_;
+    next.t = last_.t + options_.planner.ipo_cycle;
+    next.qd.setZero();
+    next.qdd.setZero();
+    status = RrsStatus::FinalStep;
+  } else if (st == IpoStatus::Final) {
+    status = RrsStatus::FinalStep;
+  }
+  if (status != RrsStatus::NeedMoreData) {
+    if (const RrsStatus s = advance(next, out); s != RrsStatus::Ok) return s;
+    last_ = next;
+  }
+  out.status = status;
+  out.elapsed_s = last_.t;
+  out.target_id = last_.motion;
+  out.q_cmd = last_.q;
+  out.X_cmd = last_.X_WT;
+  if (!loop_) {  // kinematic only: the robot is where it is told to be
+    out.q_act = last_.q;
+    out.qd_act = last_.qd;
+    out.tau_motor = VecX::Zero(model_->nq);
+  } else {
+    out.q_act = loop_->state().q;
+    out.qd_act = loop_->state().qd;
+    out.tau_motor = loop_->output().motor_torque;
+  }
+  out.X_act = tcp_in_world(*model_, out.q_act);
+  out.following_error = out.q_cmd - out.q_act;
+  out.messages = message_count();
+  return status;
+}
+
+RrsStatus Session::advance(const IpoSample& target, StepOutput& out) {
+  out.torque_saturated = out.at_limit = 0;
+  if (!loop_) return RrsStatus::Ok;
+  const double dt = options_.planner.ipo_cycle / substeps_;
+  JointCommand cmd{VecX(model_->nq), VecX(model_->nq), VecX(model_->nq)};
+  for (int k = 1; k <= substeps_; ++k) {  // the position loop runs on the fine interpolator's set-points
+    fine_interpolate(last_, target, last_.t + k * dt, cmd);
+    if (loop_->step(cmd.q, cmd.qd, dt) != Status::Ok) {
+      diverged_ = true;
+      messages_.push_back({Severity::Error, RcsCode::InvalidRequest,
+                           "GET_NEXT_STEP: " + loop_->error_message(), target.motion});
+      return RrsStatus::Diverged;
+    }
+    out.torque_saturated |= loop_->output().saturated;
+    out.at_limit |= loop_->state().at_limit;
+  }
+  return RrsStatus::Ok;
+}
+
+}  // namespace rds

@@ -1,0 +1,88 @@
+#pragma once
+// One virtual robot controller (the paper's section 6): the RCS interpolator (sim/rcs) plans and emits an
+// IPO sample per cycle, the fine interpolator feeds the cascade controller (sim/control) at every control
+// substep, and a dynamics backend (ODE or the reference) moves the arm — or nothing does, in kinematic-only
+// mode, like a bare RCS module. This is the in-process core of the RRS services (issue #6): INITIALIZE,
+// SET_INITIAL_POSITION, SET_NEXT_TARGET, GET_NEXT_STEP, GET_MESSAGE; the remaining services build on it.
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "sim/control/closed_loop.hpp"
+#include "sim/dynamics/dynamics.hpp"
+#include "sim/rcs/interpolator.hpp"
+
+namespace rds {
+
+// Stable numbers (docs/rrs-services.md will list them): ≥ 0 success, < 0 failure.
+enum class RrsStatus : int {
+  Ok = 0,
+  FinalStep = 1,  // GET_NEXT_STEP: the last target given is reached (the robot stands; steps go on holding)
+  NeedMoreData = 2,  // GET_NEXT_STEP: no step; the current motion flies by and needs the next target
+  WrongState = -1,   // e.g. GET_NEXT_STEP before SET_INITIAL_POSITION
+  InvalidArgument = -2,
+  MotionRefused = -3,  // the interpolator refused the target (message says why)
+  Diverged = -4,       // the simulated axis left its following-error limit (the session needs a reset)
+};
+const char* rrs_status_name(RrsStatus s);
+
+struct SessionOptions {
+  std::string dynamics = "ode";  // "ode", "reference" or "none" (kinematic only: actual = command)
+  PlannerSettings planner;       // IPO cycle, overrides, strict mode
+  double substep = 2.5e-4;       // [s] control + dynamics step; the IPO cycle must be a multiple of it
+                            // [rad], every axis; 0 = per axis 2·q̇_max/K_PP, twice the lag of the P position
+                            // loop at full speed (without
+  // velocity feed-forward the axis trails its command by q̇/K_PP).
+  double following_error_max = 0;
+};
+
+struct StepOutput {
+  RrsStatus status = RrsStatus::Ok;
+  double elapsed_s = 0;  // simulated time since SET_INITIAL_POSITION
+  int target_id = 0;     // the motion being executed
+  VecX q_cmd;            // RCS command at the end of the cycle [rad]
+  Iso3 X_cmd = Iso3::Identity();
+  VecX q_act, qd_act;  // simulated joints [rad], [rad/s]
+  Iso3 X_act = Iso3::Identity();
+  VecX tau_motor;                               // motor torques at the end of the cycle [N·m], motor side
+  VecX following_error;                         // q_cmd − q_act [rad]
+  uint64_t torque_saturated = 0, at_limit = 0;  // axis bits during the cycle
+  int messages = 0;                             // queued for GET_MESSAGE
+};
+
+class Session {
+ public:
+  // INITIALIZE: the controller's gains come from the model file (its gains or design choices).
+  static Expected<std::unique_ptr<Session>> initialize(RobotModelPtr model, const SessionOptions& options);
+
+  RrsStatus set_initial_position(const VecX& q);  // at rest; restarts the program clock
+  RrsStatus set_next_target(const MotionSpec& motion);
+  RrsStatus get_next_step(StepOutput& out);  // one IPO cycle
+  void finish_program();                     // no more targets: a pending fly-by stops exactly
+  // GET_MESSAGE: the oldest message not yet fetched.
+  std::optional<RcsMessage> get_message();
+  int message_count() const { return static_cast<int>(messages_.size()); }
+  const RobotModel& model() const { return *model_; }
+  const SessionOptions& options() const { return options_; }
+
+ private:
+  Session(RobotModelPtr model, const SessionOptions& options, std::vector<CascadeGains> gains);
+  RrsStatus fail(RrsStatus s, const std::string& text);
+  void collect_messages();
+  RrsStatus advance(const IpoSample& target, StepOutput& out);
+  RobotModelPtr model_;
+  SessionOptions options_;
+  std::vector<CascadeGains> gains_;
+  std::unique_ptr<Dynamics> dynamics_;
+  std::unique_ptr<Interpolator> interpolator_;
+  std::unique_ptr<ClosedLoop> loop_;
+  IpoSample last_;  // the previous IPO sample (start of the fine interpolation)
+  int substeps_ = 1;
+  size_t seen_ = 0;  // interpolator messages already queued
+  bool diverged_ = false;
+  std::deque<RcsMessage> messages_;
+};
+
+}  // namespace rds

@@ -1,0 +1,150 @@
+// The virtual controller session through its service calls: kinematic-only mode gives actual = command, the
+// ODE-simulated Puma follows a program with the designed cascade, wrong-state calls and bad arguments are
+// errors that leave the session usable, and fly-by reaches the caller as "need more data".
+#include "sim/session/session.hpp"
+
+#include <gtest/gtest.h>
+
+#include "sim/control/design.hpp"
+#include "sim/kinematics/forward_kinematics.hpp"
+#include "tests/rcs/rcs_fixture.hpp"
+
+namespace rds {
+namespace {
+
+using test::deg;
+
+class SessionTest : public test::RcsTest {
+ protected:
+  std::unique_ptr<Session> open(const std::string& dynamics) {
+    SessionOptions o;
+    o.dynamics = dynamics;
+    auto s = Session::initialize(m, o);
+    EXPECT_TRUE(s.ok()) << s.error();
+    return s.ok() ? std::move(s).value() : nullptr;
+  }
+  // Steps until FinalStep; returns every output.
+  static std::vector<StepOutput> run(Session& s, int limit = 5000) {
+    std::vector<StepOutput> outs;
+    StepOutput out;
+    for (int k = 0; k < limit; ++k) {
+      const RrsStatus st = s.get_next_step(out);
+      EXPECT_TRUE(st == RrsStatus::Ok || st == RrsStatus::FinalStep) << rrs_status_name(st);
+      outs.push_back(out);
+      if (st != RrsStatus::Ok) break;
+    }
+    return outs;
+  }
+};
+
+TEST_F(SessionTest, KinematicOnlyGivesActualEqualToCommand) {
+  auto s = open("none");
+  ASSERT_TRUE(s);
+  ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
+  const VecX target = deg({-20, 40, -120, 30, 20, 10});
+  ASSERT_EQ(s->set_next_target(ptp(target)), RrsStatus::Ok);
+  const std::vector<StepOutput> outs = run(*s);
+  ASSERT_GT(outs.size(), 10u);
+  for (size_t k = 0; k < outs.size(); ++k) {
+    EXPECT_NEAR(outs[k].elapsed_s, 0.012 * (k + 1), 1e-12);
+    EXPECT_EQ(outs[k].q_act, outs[k].q_cmd);
+    EXPECT_EQ(outs[k].following_error.norm(), 0.0);
+  }
+  EXPECT_EQ(outs.back().status, RrsStatus::FinalStep);
+  EXPECT_LT((outs.back().q_cmd - target).norm(), 1e-12);
+  EXPECT_EQ(outs.back().target_id, 1);
+  // The same program planned alone lasts as many cycles as the session stepped.
+  Program p;
+  p.q_start = q0;
+  p.motions = {ptp(target)};
+  EXPECT_EQ(plan_program(m, p).samples.size(), outs.size() + 1);  // + the start sample
+}
+
+TEST_F(SessionTest, WrongStateAndBadArgumentsAreErrorsThatLeaveTheSessionUsable) {
+  auto s = open("none");
+  ASSERT_TRUE(s);
+  StepOutput out;
+  EXPECT_EQ(s->get_next_step(out), RrsStatus::WrongState);
+  EXPECT_EQ(s->set_next_target(ptp(q0)), RrsStatus::WrongState);
+  VecX nan = q0;
+  nan[2] = std::nan("");
+  EXPECT_EQ(s->set_initial_position(nan), RrsStatus::InvalidArgument);
+  EXPECT_EQ(s->set_initial_position(VecX::Zero(7)), RrsStatus::InvalidArgument);
+  EXPECT_EQ(s->set_initial_position(deg({0, 30, 60, 0, 0, 0})), RrsStatus::InvalidArgument);  // A3 > 45°
+  EXPECT_EQ(s->message_count(), 5);
+  EXPECT_EQ(s->get_message()->text, "GET_NEXT_STEP before SET_INITIAL_POSITION");
+  ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
+  MotionSpec fast = lin(shifted(Vec3(0, 0.1, 0)));
+  fast.speeds.vel_cp = 1e9;
+  EXPECT_EQ(s->set_next_target(fast), RrsStatus::MotionRefused);
+  EXPECT_EQ(s->set_next_target(lin(shifted(Vec3(0, 0.1, 0)))), RrsStatus::Ok);
+  EXPECT_EQ(run(*s).back().status, RrsStatus::FinalStep);
+  auto bad = Session::initialize(m, SessionOptions{"mujoco"});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error(), "INITIALIZE: dynamics must be \"ode\", \"reference\" or \"none\" (got \"mujoco\")");
+  SessionOptions odd;
+  odd.substep = 0.005;  // 12 ms is not a multiple of 5 ms
+  EXPECT_FALSE(Session::initialize(m, odd).ok());
+}
+
+TEST_F(SessionTest, FlyByAsksForTheNextTarget) {
+  auto s = open("none");
+  ASSERT_TRUE(s);
+  ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
+  ASSERT_EQ(s->set_next_target(lin(shifted(Vec3(0, 0.15, 0)), Approx::distance(0.02))), RrsStatus::Ok);
+  StepOutput out;
+  RrsStatus st;
+  int steps = 0;
+  while ((st = s->get_next_step(out)) == RrsStatus::Ok) ++steps;
+  EXPECT_EQ(st, RrsStatus::NeedMoreData);
+  const double waited_at = out.elapsed_s;
+  EXPECT_EQ(s->get_next_step(out), RrsStatus::NeedMoreData);
+  EXPECT_EQ(out.elapsed_s, waited_at);  // no time passes without a step
+  ASSERT_EQ(s->set_next_target(lin(shifted(Vec3(-0.1, 0.15, 0)))), RrsStatus::Ok);
+  const std::vector<StepOutput> rest = run(*s);
+  EXPECT_NEAR(rest.front().elapsed_s, waited_at + 0.012, 1e-12);
+  EXPECT_EQ(rest.back().status, RrsStatus::FinalStep);
+  EXPECT_EQ(rest.back().target_id, 2);
+}
+
+TEST_F(SessionTest, TheSimulatedArmFollowsWithTheLagOfThePositionLoop) {
+  // Without velocity feed-forward the P position loop trails a command moving at q̇ by q̇/K_PP
+  // (docs/control.md): each axis's largest following error must be that lag (within the acceleration phases'
+  // dynamics), the arm must settle on the target, and the ODE world and the reference must agree along the
+  // way.
+  const auto gains = model_gains(*m);
+  ASSERT_TRUE(gains.ok()) << gains.error();
+  const VecX target = deg({-20, 40, -120, 30, 20, 10});
+  std::vector<std::vector<StepOutput>> traces;
+  for (const char* backend : {"ode", "reference"}) {
+    auto s = open(backend);
+    ASSERT_TRUE(s);
+    ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
+    ASSERT_EQ(s->set_next_target(ptp(target)), RrsStatus::Ok);
+    std::vector<StepOutput> outs = run(*s);
+    ASSERT_EQ(outs.back().status, RrsStatus::FinalStep) << backend;
+    for (int k = 0; k < 6; ++k) {
+      double lag = 0, v = 0;
+      for (size_t j = 1; j < outs.size(); ++j) {
+        lag = std::max(lag, std::fabs(outs[j].following_error[k]));
+        v = std::max(v, std::fabs(outs[j].q_cmd[k] - outs[j - 1].q_cmd[k]) / 0.012);
+      }
+      const double expected = v / (*gains)[k].K_PP;
+      EXPECT_GT(lag, 0.7 * expected) << backend << " A" << k + 1;
+      EXPECT_LT(lag, 1.3 * expected + 1e-3) << backend << " A" << k + 1;
+    }
+    StepOutput out;
+    for (int k = 0; k < 100; ++k) ASSERT_EQ(s->get_next_step(out), RrsStatus::FinalStep);  // 1.2 s standing
+    EXPECT_LT(out.following_error.cwiseAbs().maxCoeff(), 2e-3) << backend;
+    EXPECT_NEAR(out.elapsed_s, outs.back().elapsed_s + 1.2, 1e-9);
+    traces.push_back(std::move(outs));
+  }
+  ASSERT_EQ(traces[0].size(), traces[1].size());
+  double apart = 0;
+  for (size_t j = 0; j < traces[0].size(); ++j)
+    apart = std::max(apart, (traces[0][j].q_act - traces[1][j].q_act).cwiseAbs().maxCoeff());
+  EXPECT_LT(apart, 1e-3);  // [rad]: the two backends, same controller, same command
+}
+
+}  // namespace
+}  // namespace rds
