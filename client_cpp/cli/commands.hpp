@@ -9,5 +9,6 @@ void add_dynamics_commands(CLI::App& app);    // id, fd, mass, demo
 void add_swing_command(CLI::App& app);        // swing
 void add_design_command(CLI::App& app);       // design
 void add_plan_command(CLI::App& app);         // plan
+void add_simulate_command(CLI::App& app);     // simulate
 
 }  // namespace rds::cli

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   rds::cli::add_swing_command(app);
   rds::cli::add_design_command(app);
   rds::cli::add_plan_command(app);
+  rds::cli::add_simulate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -91,7 +91,9 @@ RrsStatus Session::set_initial_position(const VecX& q) {
     VecX limit = VecX::Constant(m.nq, options_.following_error_max);
     for (int k = 0; k < m.nq && options_.following_error_max == 0; ++k)
       limit[k] = 2 * m.limits[k].qd_max / gains_[k].K_PP;
-    loop_ = std::make_unique<ClosedLoop>(model_, *dynamics_, cascade_params(m, gains_), start, limit);
+    CascadeParams params = cascade_params(m, gains_);
+    params.velocity_feedforward = options_.velocity_feedforward;
+    loop_ = std::make_unique<ClosedLoop>(model_, *dynamics_, params, start, limit);
   }
   return RrsStatus::Ok;
 }
@@ -110,6 +112,14 @@ void Session::finish_program() {
   if (!interpolator_) return;
   interpolator_->finish();
   collect_messages();
+}
+
+RrsStatus Session::set_payload(const Payload& payload) {
+  if (auto bad = validate_payload(payload))
+    return fail(RrsStatus::InvalidArgument, "SET_PAYLOAD_PARAMETER: " + *bad);
+  if (dynamics_ && dynamics_->set_payload(payload) != Status::Ok)
+    return fail(RrsStatus::InvalidArgument, "SET_PAYLOAD_PARAMETER: " + dynamics_->error_message());
+  return RrsStatus::Ok;
 }
 
 std::optional<RcsMessage> Session::get_message() {
@@ -158,7 +168,7 @@ RrsStatus Session::get_next_step(StepOutput& out) {
     out.qd_act = loop_->state().qd;
     out.tau_motor = loop_->output().motor_torque;
   }
-  out.X_act = tcp_in_world(*model_, out.q_act);
+  out.X_act = loop_ ? tcp_in_world(*model_, out.q_act) : out.X_cmd;
   out.following_error = out.q_cmd - out.q_act;
   out.messages = message_count();
   return status;

@@ -36,6 +36,7 @@ struct SessionOptions {
                             // loop at full speed (without
   // velocity feed-forward the axis trails its command by q̇/K_PP).
   double following_error_max = 0;
+  bool velocity_feedforward = false;  // command velocity into the position loop's output (docs/control.md)
 };
 
 struct StepOutput {
@@ -61,6 +62,9 @@ class Session {
   RrsStatus set_next_target(const MotionSpec& motion);
   RrsStatus get_next_step(StepOutput& out);  // one IPO cycle
   void finish_program();                     // no more targets: a pending fly-by stops exactly
+  // SET_PAYLOAD_PARAMETER: a rigid load on the flange (COM and inertia in flange axes); no effect without
+  // dynamics.
+  RrsStatus set_payload(const Payload& payload);
   // GET_MESSAGE: the oldest message not yet fetched.
   std::optional<RcsMessage> get_message();
   int message_count() const { return static_cast<int>(messages_.size()); }

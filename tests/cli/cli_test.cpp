@@ -339,6 +339,33 @@ TEST(Cli, PlanBadAndRefusedPrograms) {
   std::remove(path.c_str());
 }
 
+TEST(Cli, SimulateAProgram) {
+  const std::string stem = ::testing::TempDir() + "/sim_" + std::to_string(getpid());
+  const std::string prog = " --program models/programs/puma_corner.json";
+  const CliRun none = rds("simulate " + kPuma + prog + " --dynamics none --out " + stem + "_none.csv");
+  ASSERT_EQ(none.exit_code, 0) << none.err;
+  EXPECT_EQ(none.json()["max_tcp_deviation_m"].get<double>(), 0.0);  // kinematic only: actual = command
+  const CliRun plan = rds("plan " + kPuma + prog);
+  EXPECT_NEAR(none.json()["cycle_time_s"].get<double>(), plan.json()["duration_s"].get<double>(), 1e-9);
+  const CliRun a = rds("simulate " + kPuma + prog + " --out " + stem + "_a.csv");
+  const CliRun b = rds("simulate " + kPuma + prog + " --out " + stem + "_b.csv");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_EQ(slurp(stem + "_a.csv"), slurp(stem + "_b.csv"));  // deterministic, byte for byte
+  const auto j = a.json();
+  EXPECT_EQ(j["ok"], true);
+  EXPECT_GT(j["max_tcp_deviation_m"].get<double>(), 1e-3);  // the simulated arm lags its command
+  EXPECT_EQ(j["max_following_error"].size(), 6u);
+  std::ifstream in(stem + "_a.csv");
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("t,q_cmd1,", 0), 0u);
+  EXPECT_NE(header.find(",tau_motor6,tcp_cmd_x,tcp_cmd_y,tcp_cmd_z,tcp_act_x,tcp_act_y,tcp_act_z,status"),
+            std::string::npos);
+  for (const char* s : {"_none.csv", "_a.csv", "_b.csv"}) std::remove((stem + s).c_str());
+  EXPECT_EQ(rds("simulate " + kPuma + prog + " --dynamics mujoco").exit_code, 2);
+  EXPECT_EQ(rds("simulate " + kPuma + prog + " --payload-kg -1").exit_code, 2);
+}
+
 TEST(Cli, Demo) {
   const CliRun r = rds("demo " + kPuma + " --pose qn");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -16,9 +16,10 @@ using test::deg;
 
 class SessionTest : public test::RcsTest {
  protected:
-  std::unique_ptr<Session> open(const std::string& dynamics) {
+  std::unique_ptr<Session> open(const std::string& dynamics, bool feedforward = false) {
     SessionOptions o;
     o.dynamics = dynamics;
+    o.velocity_feedforward = feedforward;
     auto s = Session::initialize(m, o);
     EXPECT_TRUE(s.ok()) << s.error();
     return s.ok() ? std::move(s).value() : nullptr;
@@ -144,6 +145,46 @@ TEST_F(SessionTest, TheSimulatedArmFollowsWithTheLagOfThePositionLoop) {
   for (size_t j = 0; j < traces[0].size(); ++j)
     apart = std::max(apart, (traces[0][j].q_act - traces[1][j].q_act).cwiseAbs().maxCoeff());
   EXPECT_LT(apart, 1e-3);  // [rad]: the two backends, same controller, same command
+}
+
+// Overshoot past the end of the last motion along `direction` [m], over the motion and `settle` cycles after.
+double overshoot(Session& s, const Vec3& end, const Vec3& direction, int settle = 60) {
+  StepOutput out;
+  double worst = -1e9;
+  int after = 0;
+  for (int k = 0; k < 5000 && after < settle; ++k) {
+    const RrsStatus st = s.get_next_step(out);
+    EXPECT_GE(static_cast<int>(st), 0) << rrs_status_name(st);
+    if (static_cast<int>(st) < 0) break;
+    worst = std::max(worst, (out.X_act.translation() - end).dot(direction));
+    if (st == RrsStatus::FinalStep) ++after;
+  }
+  return worst;
+}
+
+TEST_F(SessionTest, TheRampPlannerOvershootsTheEndOfALinMoreThanTheSmoothOne) {
+  // The paper's section 8.2: trapezoid speed curves excite the control loop, so the real (simulated) TCP runs
+  // past the end of a line; the controller's jerk-limited profile does so much less. With velocity
+  // feed-forward, as a KRC runs its axes: without it the P position loop's dominant real pole (s_p = 10/s)
+  // makes the arm creep up on the target from behind with either planner (measured −0.02 / −0.03 mm).
+  const Iso3 end = shifted(Vec3(0, 0.2, 0));
+  double past[2];
+  for (const ProfileKind kind : {ProfileKind::Smooth, ProfileKind::Ramp}) {
+    auto s = open("ode", true);
+    ASSERT_TRUE(s);
+    ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
+    MotionSpec line = lin(end);
+    line.speeds.planner = kind;
+    line.speeds.vel_cp = 0.5;
+    line.speeds.acc_cp = 5;
+    line.speeds.jerk_cp = 50;
+    ASSERT_EQ(s->set_next_target(line), RrsStatus::Ok);
+    past[kind == ProfileKind::Ramp] = overshoot(*s, end.translation(), Vec3::UnitY());
+  }
+  RecordProperty("overshoot_smooth_mm", std::to_string(past[0] * 1e3));
+  RecordProperty("overshoot_ramp_mm", std::to_string(past[1] * 1e3));
+  EXPECT_GT(past[1], 0.0);
+  EXPECT_GT(past[1], 1.5 * std::max(past[0], 0.0));
 }
 
 }  // namespace

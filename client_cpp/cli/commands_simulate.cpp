@@ -1,0 +1,164 @@
+// rds simulate: a robot program through the virtual controller session, with the service calls an OLP
+// front-end makes (SET_INITIAL_POSITION, SET_NEXT_TARGET on "need more data" or "final step", GET_NEXT_STEP
+// per IPO cycle); JSON summary of how the simulated robot really moved, CSV trace per IPO step.
+#include <fstream>
+#include <memory>
+
+#include "client_cpp/cli/cli_util.hpp"
+#include "client_cpp/cli/commands.hpp"
+#include "sim/kinematics/forward_kinematics.hpp"
+#include "sim/rcs/program_json.hpp"
+#include "sim/session/session.hpp"
+
+namespace rds::cli {
+namespace {
+
+struct Args {
+  std::string model, program, planner, dynamics = "ode", out;
+  double payload_kg = 0, settle_s = 0.5;
+  bool feedforward = false;
+};
+
+struct Summary {
+  VecX max_following_error, max_motor_torque;
+  double max_tcp_deviation = 0, cycle_time = 0;
+  uint64_t saturated = 0, at_limit = 0;
+  explicit Summary(int n) : max_following_error(VecX::Zero(n)), max_motor_torque(VecX::Zero(n)) {}
+  void add(const StepOutput& o) {
+    max_following_error = max_following_error.cwiseMax(o.following_error.cwiseAbs());
+    max_motor_torque = max_motor_torque.cwiseMax(o.tau_motor.cwiseAbs());
+    max_tcp_deviation = std::max(max_tcp_deviation, (o.X_act.translation() - o.X_cmd.translation()).norm());
+    saturated |= o.torque_saturated;
+    at_limit |= o.at_limit;
+  }
+};
+
+void csv_header(std::ostream& csv, int n) {
+  csv << "t";
+  for (const char* name : {"q_cmd", "q_act", "qd_act", "tau_motor"})
+    for (int i = 1; i <= n; ++i) csv << "," << name << i;
+  csv << ",tcp_cmd_x,tcp_cmd_y,tcp_cmd_z,tcp_act_x,tcp_act_y,tcp_act_z,status\n";
+}
+
+void csv_row(std::ostream& csv, const StepOutput& o) {
+  csv << o.elapsed_s;
+  for (const VecX* v : {&o.q_cmd, &o.q_act, &o.qd_act, &o.tau_motor})
+    for (Eigen::Index i = 0; i < v->size(); ++i) csv << "," << (*v)[i];
+  const Vec3 c = o.X_cmd.translation(), a = o.X_act.translation();
+  csv << "," << c.x() << "," << c.y() << "," << c.z() << "," << a.x() << "," << a.y() << "," << a.z() << ","
+      << rrs_status_name(o.status) << "\n";
+}
+
+nlohmann::json axis_names(const RobotModel& m, uint64_t mask) {
+  nlohmann::json names = nlohmann::json::array();
+  for (int i = 0; i < m.nq; ++i)
+    if ((mask >> i) & 1) names.push_back(m.joint_names[i]);
+  return names;
+}
+
+void run_simulate(const Args& a) {
+  const RobotModelPtr m = load_model_or_throw(a.model);
+  auto loaded = load_program(a.program, *m);
+  if (!loaded) throw UsageError(loaded.error());
+  Program program = std::move(loaded).value();
+  if (!a.planner.empty())
+    for (MotionSpec& s : program.motions)
+      s.speeds.planner = a.planner == "ramp" ? ProfileKind::Ramp : ProfileKind::Smooth;
+  if (!(a.payload_kg >= 0) || a.payload_kg > 1e4) throw UsageError("--payload-kg: must be in [0, 1e4] kg");
+  if (!(a.settle_s >= 0) || a.settle_s > 60) throw UsageError("--settle: must be in [0, 60] s");
+  SessionOptions options;
+  options.dynamics = a.dynamics;
+  options.planner = program.settings;
+  options.velocity_feedforward = a.feedforward;
+  auto opened = Session::initialize(m, options);
+  if (!opened) throw UsageError(opened.error());
+  Session& s = *opened.value();
+  if (a.payload_kg > 0) {  // a point mass at the TCP
+    Payload p;
+    p.mass = a.payload_kg;
+    p.com = m->tool.translation();
+    if (s.set_payload(p) != RrsStatus::Ok) throw UsageError("--payload-kg: " + s.get_message()->text);
+  }
+  if (s.set_initial_position(program.q_start) != RrsStatus::Ok) throw UsageError(s.get_message()->text);
+  std::ofstream csv;
+  if (!a.out.empty()) {
+    csv.open(a.out);
+    if (!csv) throw UsageError("--out: cannot write " + a.out);
+    csv.precision(12);
+    csv_header(csv, m->nq);
+  }
+  Summary sum(m->nq);
+  size_t next = 0;
+  bool ok = true, done = false;
+  auto send = [&] {  // the OLP side: the next target, or the end of the program
+    if (next < program.motions.size()) {
+      ok = s.set_next_target(program.motions[next++]) == RrsStatus::Ok;
+      return true;
+    }
+    s.finish_program();
+    return false;
+  };
+  send();
+  StepOutput o;
+  const int settle_steps = static_cast<int>(std::lround(a.settle_s / program.settings.ipo_cycle));
+  int settled = 0;
+  while (ok && settled <= settle_steps) {
+    const RrsStatus st = s.get_next_step(o);
+    if (st == RrsStatus::NeedMoreData) {
+      send();
+      continue;
+    }
+    if (static_cast<int>(st) < 0) {
+      ok = false;
+      break;
+    }
+    sum.add(o);
+    if (csv) csv_row(csv, o);
+    if (st == RrsStatus::FinalStep && !done && !send()) {
+      done = true;
+      sum.cycle_time = o.elapsed_s;
+    }
+    if (done) ++settled;  // then watch the robot settle on the last target
+  }
+  nlohmann::json messages = nlohmann::json::array();
+  while (auto msg = s.get_message())
+    messages.push_back({{"severity", severity_name(msg->severity)},
+                        {"code", static_cast<int>(msg->code)},
+                        {"motion", msg->motion},
+                        {"text", msg->text}});
+  print_json({{"ok", ok},
+              {"dynamics", a.dynamics},
+              {"cycle_time_s", sum.cycle_time},
+              {"simulated_s", o.elapsed_s},
+              {"max_following_error", to_json(sum.max_following_error)},
+              {"max_tcp_deviation_m", sum.max_tcp_deviation},
+              {"max_motor_torque", to_json(sum.max_motor_torque)},
+              {"saturated_axes", axis_names(*m, sum.saturated)},
+              {"axes_at_limit", axis_names(*m, sum.at_limit)},
+              {"messages", messages}});
+  if (!ok) throw std::runtime_error("simulate: the program stopped (see messages)");
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app) {
+  auto a = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand("simulate", "run a robot program through the virtual controller");
+  sub->add_option("--model", a->model, "robot model file")->required();
+  sub->add_option("--program", a->program, "robot program file (docs/program-format.md)")->required();
+  sub->add_option("--planner", a->planner, "smooth or ramp for every motion (default: the program's)")
+      ->check(CLI::IsMember({"smooth", "ramp"}));
+  sub->add_option("--dynamics", a->dynamics, "ode (default), reference, or none (kinematic only)")
+      ->check(CLI::IsMember({"ode", "reference", "none"}));
+  sub->add_option("--payload-kg", a->payload_kg, "point mass at the TCP [kg] (default 0)");
+  sub->add_option("--settle", a->settle_s,
+                  "simulated time after the last target is commanded [s] (default 0.5)");
+  sub->add_flag("--velocity-feedforward", a->feedforward,
+                "feed the command velocity into the position loop (off: the paper's P-PI cascade)");
+  sub->add_option(
+      "--out", a->out,
+      "CSV per IPO step: t, q_cmd, q_act, qd_act, tau_motor per axis, tcp_cmd_x/y/z, tcp_act_x/y/z, status");
+  sub->callback([a] { run_simulate(*a); });
+}
+
+}  // namespace rds::cli
