@@ -40,6 +40,7 @@ class Interpolator {
   const std::vector<MotionTiming>& timing() const { return timing_; }
   const VecX& q_end() const { return q_end_; }  // where the next motion will start [rad]
   const PlannerSettings& settings() const { return settings_; }
+  void set_override_speed(double fraction) { settings_.override_speed = fraction; }  // motions added next
   int motions_added() const { return count_; }
 
  private:

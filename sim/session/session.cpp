@@ -122,6 +122,109 @@ RrsStatus Session::set_payload(const Payload& payload) {
   return RrsStatus::Ok;
 }
 
+namespace {
+
+// "" when x is finite and in (0, hi].
+std::string positive_up_to(const char* service, double x, double hi, const char* unit) {
+  if (std::isfinite(x) && x > 0 && x <= hi) return {};
+  return std::string(service) + ": must be in (0, " + format_text("%g", hi) + "] " + unit + " (got " +
+         format_text("%g", x) + ")";
+}
+
+}  // namespace
+
+RrsStatus Session::set_positive(const char* service, double x, double hi, const char* unit, double& field) {
+  if (const std::string bad = positive_up_to(service, x, hi, unit); !bad.empty())
+    return fail(RrsStatus::InvalidArgument, bad);
+  field = x;
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::select_motion_type(MotionType type) {
+  if (type == MotionType::Wait)
+    return fail(RrsStatus::InvalidArgument, "SELECT_MOTION_TYPE: PTP, LIN or CIRC");
+  modal_.type = type;
+  circ_via_.reset();
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::select_planner(ProfileKind planner) {
+  modal_.speeds.planner = planner;
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::set_cartesian_position_speed(double v) {
+  return set_positive("SET_CARTESIAN_POSITION_SPEED", v, SpeedRanges::vel_cp_max, "m/s",
+                      modal_.speeds.vel_cp);
+}
+RrsStatus Session::set_cartesian_position_acceleration(double a) {
+  return set_positive("SET_CARTESIAN_POSITION_ACCELERATION", a, SpeedRanges::acc_cp_max, "m/s²",
+                      modal_.speeds.acc_cp);
+}
+RrsStatus Session::set_cartesian_orientation_speed(double w) {
+  return set_positive("SET_CARTESIAN_ORIENTATION_SPEED", w, SpeedRanges::vel_ori_max, "rad/s",
+                      modal_.speeds.vel_ori);
+}
+RrsStatus Session::set_joint_speed_fraction(double f) {
+  return set_positive("SET_JOINT_SPEEDS", f, 1.0, "of the limit", modal_.speeds.vel_axis);
+}
+RrsStatus Session::set_joint_acceleration_fraction(double f) {
+  return set_positive("SET_JOINT_ACCELERATIONS", f, 1.0, "of the limit", modal_.speeds.acc_axis);
+}
+
+RrsStatus Session::set_override_speed(double f) {
+  const RrsStatus st =
+      set_positive("SET_OVERRIDE_SPEED", f, 1.0, "(fraction)", options_.planner.override_speed);
+  if (st == RrsStatus::Ok && interpolator_) interpolator_->set_override_speed(f);
+  return st;
+}
+
+RrsStatus Session::select_flyby_mode(bool on) {
+  flyby_on_ = on;
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::set_flyby_criterion(const Approx& c) {
+  MotionSpec probe = modal_;  // checked like a program's approx (one criterion, its range)
+  probe.type = c.ptp_fraction ? MotionType::Ptp : MotionType::Lin;
+  probe.target.q = model_->home;
+  probe.approx = c;
+  if (!c.any()) return fail(RrsStatus::InvalidArgument, "SELECT_FLYBY_CRITERIA: no criterion given");
+  if (auto bad = validate_motion(*model_, probe))
+    return fail(RrsStatus::InvalidArgument, "SELECT_FLYBY_CRITERIA: " + bad->text());
+  if (c.ptp_fraction)
+    criterion_.ptp_fraction = c.ptp_fraction;
+  else
+    criterion_ = Approx{c.dis_m, c.vel_fraction, c.ori_rad, criterion_.ptp_fraction};
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::cancel_flyby_criteria() {
+  criterion_ = {};
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::set_next_target(int target_id, const Target& target) {
+  if (modal_.type == MotionType::Circ && !circ_via_) {  // the auxiliary point comes first
+    if (!target.q && !target.X_WT) return fail(RrsStatus::InvalidArgument, "SET_NEXT_TARGET: no target");
+    circ_via_ = target;
+    return RrsStatus::Ok;
+  }
+  MotionSpec m = modal_;
+  m.id = target_id;
+  m.target = target;
+  if (circ_via_) m.via = *circ_via_;
+  circ_via_.reset();
+  m.approx = {};
+  if (flyby_on_) {  // the criterion that fits the motion type: C_PTP for PTP, the Cartesian one otherwise
+    if (m.type == MotionType::Ptp)
+      m.approx.ptp_fraction = criterion_.ptp_fraction;
+    else
+      m.approx = Approx{criterion_.dis_m, criterion_.vel_fraction, criterion_.ori_rad, std::nullopt};
+  }
+  return set_next_target(m);
+}
+
 std::optional<RcsMessage> Session::get_message() {
   if (messages_.empty()) return std::nullopt;
   RcsMessage m = std::move(messages_.front());

@@ -58,10 +58,26 @@ class Session {
   // INITIALIZE: the controller's gains come from the model file (its gains or design choices).
   static Expected<std::unique_ptr<Session>> initialize(RobotModelPtr model, const SessionOptions& options);
 
-  RrsStatus set_initial_position(const VecX& q);  // at rest; restarts the program clock
-  RrsStatus set_next_target(const MotionSpec& motion);
-  RrsStatus get_next_step(StepOutput& out);  // one IPO cycle
-  void finish_program();                     // no more targets: a pending fly-by stops exactly
+  RrsStatus set_initial_position(const VecX& q);        // at rest; restarts the program clock
+  RrsStatus set_next_target(const MotionSpec& motion);  // a complete motion (what `rds simulate` sends)
+
+  // The RRS way: modal settings, then targets. SET_NEXT_TARGET takes the motion type, speeds, planner and
+  // fly-by criterion selected so far; a CIRC takes two targets, the auxiliary point first.
+  RrsStatus select_motion_type(MotionType type);                   // SELECT_MOTION_TYPE (PTP, LIN, CIRC)
+  RrsStatus select_planner(ProfileKind planner);                   // SELECT_PLANNER (beyond RRS)
+  RrsStatus set_cartesian_position_speed(double m_per_s);          // SET_CARTESIAN_POSITION_SPEED
+  RrsStatus set_cartesian_position_acceleration(double m_per_s2);  // SET_CARTESIAN_POSITION_ACCELERATION
+  RrsStatus set_cartesian_orientation_speed(double rad_per_s);     // SET_CARTESIAN_ORIENTATION_SPEED
+  RrsStatus set_joint_speed_fraction(double fraction);             // PTP: of every axis's limit, (0, 1]
+  RrsStatus set_joint_acceleration_fraction(double fraction);
+  RrsStatus set_override_speed(double fraction);           // SET_OVERRIDE_SPEED, for motions planned next
+  RrsStatus select_flyby_mode(bool on);                    // SELECT_FLYBY_MODE
+  RrsStatus set_flyby_criterion(const Approx& criterion);  // SELECT_FLYBY_CRITERIA + its parameter
+  RrsStatus cancel_flyby_criteria();                       // CANCEL_FLYBY_CRITERIA
+  RrsStatus set_next_target(int target_id, const Target& target);  // SET_NEXT_TARGET
+  int current_target_id() const { return last_.motion; }           // GET_CURRENT_TARGETID
+  RrsStatus get_next_step(StepOutput& out);                        // one IPO cycle
+  void finish_program();  // no more targets: a pending fly-by stops exactly
   // SET_PAYLOAD_PARAMETER: a rigid load on the flange (COM and inertia in flange axes); no effect without
   // dynamics.
   RrsStatus set_payload(const Payload& payload);
@@ -74,6 +90,7 @@ class Session {
  private:
   Session(RobotModelPtr model, const SessionOptions& options, std::vector<CascadeGains> gains);
   RrsStatus fail(RrsStatus s, const std::string& text);
+  RrsStatus set_positive(const char* service, double x, double hi, const char* unit, double& field);
   void collect_messages();
   RrsStatus advance(const IpoSample& target, StepOutput& out);
   RobotModelPtr model_;
@@ -82,7 +99,11 @@ class Session {
   std::unique_ptr<Dynamics> dynamics_;
   std::unique_ptr<Interpolator> interpolator_;
   std::unique_ptr<ClosedLoop> loop_;
-  IpoSample last_;  // the previous IPO sample (start of the fine interpolation)
+  IpoSample last_;    // the previous IPO sample (start of the fine interpolation)
+  MotionSpec modal_;  // what SET_NEXT_TARGET(id, target) builds on
+  bool flyby_on_ = false;
+  Approx criterion_;
+  std::optional<Target> circ_via_;  // the first of a CIRC's two targets
   int substeps_ = 1;
   size_t seen_ = 0;  // interpolator messages already queued
   bool diverged_ = false;

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "sim/control/design.hpp"
 #include "sim/kinematics/forward_kinematics.hpp"
 #include "tests/rcs/rcs_fixture.hpp"
@@ -185,6 +187,65 @@ TEST_F(SessionTest, TheRampPlannerOvershootsTheEndOfALinMoreThanTheSmoothOne) {
   RecordProperty("overshoot_ramp_mm", std::to_string(past[1] * 1e3));
   EXPECT_GT(past[1], 0.0);
   EXPECT_GT(past[1], 1.5 * std::max(past[0], 0.0));
+}
+
+TEST_F(SessionTest, ModalSettingsThenTargetsAsAnOlpSendsThem) {
+  auto s = open("none");
+  ASSERT_TRUE(s);
+  ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
+  const Iso3 A = shifted(Vec3(0, 0.12, 0)), C = shifted(Vec3(-0.06, 0.06, 0));
+  const Vec3 via = X0.translation() + Vec3(-0.06 * std::sqrt(0.5), 0.06 + 0.06 * std::sqrt(0.5), 0);
+  EXPECT_EQ(s->select_motion_type(MotionType::Lin), RrsStatus::Ok);
+  EXPECT_EQ(s->set_cartesian_position_speed(0.2), RrsStatus::Ok);
+  EXPECT_EQ(s->select_flyby_mode(true), RrsStatus::Ok);
+  EXPECT_EQ(s->set_flyby_criterion(Approx::distance(0.015)), RrsStatus::Ok);
+  EXPECT_EQ(s->set_next_target(10, Target{std::nullopt, A, std::nullopt, std::nullopt}), RrsStatus::Ok);
+  EXPECT_EQ(s->select_motion_type(MotionType::Circ), RrsStatus::Ok);
+  EXPECT_EQ(s->select_flyby_mode(false), RrsStatus::Ok);
+  Iso3 V = Iso3::Identity();
+  V.translation() = via;
+  EXPECT_EQ(s->set_next_target(11, Target{std::nullopt, V, std::nullopt, std::nullopt}),
+            RrsStatus::Ok);  // via
+  EXPECT_EQ(s->set_next_target(12, Target{std::nullopt, C, std::nullopt, std::nullopt}), RrsStatus::Ok);
+  const std::vector<StepOutput> outs = run(*s);
+  EXPECT_EQ(outs.back().status, RrsStatus::FinalStep);
+  EXPECT_EQ(outs.back().target_id, 12);
+  EXPECT_EQ(s->current_target_id(), 12);
+  // The same as the program with these motions.
+  Program p;
+  p.q_start = q0;
+  MotionSpec l = lin(A, Approx::distance(0.015)), c = circ(via, C);
+  l.speeds.vel_cp = c.speeds.vel_cp = 0.2;
+  p.motions = {l, c};
+  const PlanResult r = plan_program(m, p);
+  ASSERT_EQ(r.samples.size(), outs.size() + 1);
+  for (size_t k = 0; k < outs.size(); ++k) ASSERT_EQ(outs[k].q_cmd, r.samples[k + 1].q) << k;
+}
+
+TEST_F(SessionTest, OutOfRangeServiceArgumentsAreErrors) {
+  auto s = open("none");
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->set_cartesian_position_speed(1e9), RrsStatus::InvalidArgument);
+  EXPECT_EQ(s->set_cartesian_position_speed(std::nan("")), RrsStatus::InvalidArgument);
+  EXPECT_EQ(s->set_cartesian_position_acceleration(-1), RrsStatus::InvalidArgument);
+  EXPECT_EQ(s->set_cartesian_orientation_speed(std::numeric_limits<double>::infinity()),
+            RrsStatus::InvalidArgument);
+  EXPECT_EQ(s->set_joint_speed_fraction(1.5), RrsStatus::InvalidArgument);
+  EXPECT_EQ(s->set_override_speed(0), RrsStatus::InvalidArgument);
+  EXPECT_EQ(s->set_flyby_criterion(Approx::distance(-0.01)), RrsStatus::InvalidArgument);
+  EXPECT_EQ(s->set_flyby_criterion(Approx{}), RrsStatus::InvalidArgument);
+  EXPECT_EQ(s->select_motion_type(MotionType::Wait), RrsStatus::InvalidArgument);
+  EXPECT_EQ(s->message_count(), 9);
+  EXPECT_EQ(s->get_message()->text, "SET_CARTESIAN_POSITION_SPEED: must be in (0, 10] m/s (got 1e+09)");
+  // Still usable, and the bad values changed nothing: the LIN runs at the default 0.3 m/s.
+  ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
+  EXPECT_EQ(s->select_motion_type(MotionType::Lin), RrsStatus::Ok);
+  EXPECT_EQ(s->set_next_target(1, Target{std::nullopt, shifted(Vec3(0, 0.1, 0)), std::nullopt, std::nullopt}),
+            RrsStatus::Ok);
+  Program p;
+  p.q_start = q0;
+  p.motions = {lin(shifted(Vec3(0, 0.1, 0)))};
+  EXPECT_EQ(run(*s).size() + 1, plan_program(m, p).samples.size());
 }
 
 }  // namespace
