@@ -246,7 +246,8 @@ RrsStatus Session::get_next_step(StepOutput& out) {
     next = last_;                      // no step: report where things are
   } else if (st == IpoStatus::Idle) {  // standing at the last target: hold it for one more cycle
     next = last_;
-    next.t = last_.t + options_.planner.ipo_cycle;
+    const double ipo = options_.planner.ipo_cycle;
+    next.t = static_cast<double>(std::lround(last_.t / ipo) + 1) * ipo;  // on the cycle grid, no drift
     next.qd.setZero();
     next.qdd.setZero();
     status = RrsStatus::FinalStep;
