@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main demo: builds rds (Release) and shows, for the Puma 560 at Corke's nominal pose qn, the forward
 # kinematics, every inverse-kinematics configuration and the gravity torques; then plans a program with fly-by
-# corners with the smooth and the ramp planner (cycle time, messages, CSV and SVG). Usage: scripts/demo.sh [POSE]
+# corners with the smooth and the ramp planner (cycle time, messages, CSV and SVG), and simulates it on the
+# virtual controller (cascade + ODE), both planners side by side. Usage: scripts/demo.sh [POSE]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh >/dev/null
@@ -19,3 +20,8 @@ for planner in smooth ramp; do
     --planner "$planner" --out "build/demo/plan_$planner.csv" --svg "build/demo/plan_$planner.svg" |
     sed -n '/"duration_s"/p;/"text"/p'
 done
+echo "== rds simulate --model models/puma560.json --program models/programs/puma_corner.json --planner both"
+echo "   (the same program on the virtual controller: cascade control + ODE dynamics; [smooth, ramp];"
+echo "    traces build/demo/sim_{smooth,ramp}.csv)"
+build/release/bin/rds simulate --model models/puma560.json --program models/programs/puma_corner.json \
+  --planner both --out build/demo/sim.csv

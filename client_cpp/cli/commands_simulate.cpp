@@ -2,6 +2,7 @@
 // front-end makes (SET_INITIAL_POSITION, SET_NEXT_TARGET on "need more data" or "final step", GET_NEXT_STEP
 // per IPO cycle); JSON summary of how the simulated robot really moved, CSV trace per IPO step.
 #include <fstream>
+#include <iostream>
 #include <memory>
 
 #include "client_cpp/cli/cli_util.hpp"
@@ -56,16 +57,12 @@ nlohmann::json axis_names(const RobotModel& m, uint64_t mask) {
   return names;
 }
 
-void run_simulate(const Args& a) {
-  const RobotModelPtr m = load_model_or_throw(a.model);
-  auto loaded = load_program(a.program, *m);
-  if (!loaded) throw UsageError(loaded.error());
-  Program program = std::move(loaded).value();
-  if (!a.planner.empty())
+// One run of the program with `planner` ("": the program's own); the summary, `ok` false when it stopped.
+nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args& a,
+                             const std::string& planner, const std::string& csv_path, bool& ok) {
+  if (!planner.empty())
     for (MotionSpec& s : program.motions)
-      s.speeds.planner = a.planner == "ramp" ? ProfileKind::Ramp : ProfileKind::Smooth;
-  if (!(a.payload_kg >= 0) || a.payload_kg > 1e4) throw UsageError("--payload-kg: must be in [0, 1e4] kg");
-  if (!(a.settle_s >= 0) || a.settle_s > 60) throw UsageError("--settle: must be in [0, 60] s");
+      s.speeds.planner = planner == "ramp" ? ProfileKind::Ramp : ProfileKind::Smooth;
   SessionOptions options;
   options.dynamics = a.dynamics;
   options.planner = program.settings;
@@ -81,15 +78,16 @@ void run_simulate(const Args& a) {
   }
   if (s.set_initial_position(program.q_start) != RrsStatus::Ok) throw UsageError(s.get_message()->text);
   std::ofstream csv;
-  if (!a.out.empty()) {
-    csv.open(a.out);
-    if (!csv) throw UsageError("--out: cannot write " + a.out);
+  if (!csv_path.empty()) {
+    csv.open(csv_path);
+    if (!csv) throw UsageError("--out: cannot write " + csv_path);
     csv.precision(12);
     csv_header(csv, m->nq);
   }
   Summary sum(m->nq);
   size_t next = 0;
-  bool ok = true, done = false;
+  ok = true;
+  bool done = false;
   auto send = [&] {  // the OLP side: the next target, or the end of the program
     if (next < program.motions.size()) {
       ok = s.set_next_target(program.motions[next++]) == RrsStatus::Ok;
@@ -126,17 +124,54 @@ void run_simulate(const Args& a) {
                         {"code", static_cast<int>(msg->code)},
                         {"motion", msg->motion},
                         {"text", msg->text}});
-  print_json({{"ok", ok},
-              {"dynamics", a.dynamics},
-              {"cycle_time_s", sum.cycle_time},
-              {"simulated_s", o.elapsed_s},
-              {"max_following_error", to_json(sum.max_following_error)},
-              {"max_tcp_deviation_m", sum.max_tcp_deviation},
-              {"max_motor_torque", to_json(sum.max_motor_torque)},
-              {"saturated_axes", axis_names(*m, sum.saturated)},
-              {"axes_at_limit", axis_names(*m, sum.at_limit)},
-              {"messages", messages}});
-  if (!ok) throw std::runtime_error("simulate: the program stopped (see messages)");
+  return {{"ok", ok},
+          {"dynamics", a.dynamics},
+          {"cycle_time_s", sum.cycle_time},
+          {"simulated_s", o.elapsed_s},
+          {"max_following_error", to_json(sum.max_following_error)},
+          {"max_tcp_deviation_m", sum.max_tcp_deviation},
+          {"max_motor_torque", to_json(sum.max_motor_torque)},
+          {"saturated_axes", axis_names(*m, sum.saturated)},
+          {"axes_at_limit", axis_names(*m, sum.at_limit)},
+          {"messages", messages}};
+}
+
+// "trace.csv" → "trace_smooth.csv" (both planners in one call).
+std::string with_suffix(const std::string& path, const std::string& suffix) {
+  const size_t dot = path.rfind('.'), slash = path.rfind('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path + "_" + suffix;
+  return path.substr(0, dot) + "_" + suffix + path.substr(dot);
+}
+
+void run_simulate(const Args& a) {
+  const RobotModelPtr m = load_model_or_throw(a.model);
+  auto loaded = load_program(a.program, *m);
+  if (!loaded) throw UsageError(loaded.error());
+  if (!(a.payload_kg >= 0) || a.payload_kg > 1e4) throw UsageError("--payload-kg: must be in [0, 1e4] kg");
+  if (!(a.settle_s >= 0) || a.settle_s > 60) throw UsageError("--settle: must be in [0, 60] s");
+  bool ok = true;
+  if (a.planner != "both") {
+    print_json(simulate_once(m, *loaded, a, a.planner, a.out, ok));
+    if (!ok) throw std::runtime_error("simulate: the program stopped (see messages)");
+    return;
+  }
+  // Side by side: every summary field as [smooth, ramp].
+  nlohmann::json runs[2];
+  const char* planners[2] = {"smooth", "ramp"};
+  bool all_ok = true;
+  for (int k = 0; k < 2; ++k) {
+    runs[k] =
+        simulate_once(m, *loaded, a, planners[k], a.out.empty() ? "" : with_suffix(a.out, planners[k]), ok);
+    all_ok &= ok;
+  }
+  nlohmann::json out = {{"planner", {"smooth", "ramp"}}};
+  for (auto it = runs[0].begin(); it != runs[0].end(); ++it) out[it.key()] = {it.value(), runs[1][it.key()]};
+  // One line per field, so the two columns can be read against each other (still valid JSON).
+  std::string text = "{";
+  for (auto it = out.begin(); it != out.end(); ++it)
+    text += std::string(it == out.begin() ? "" : ",") + "\n  \"" + it.key() + "\": " + it.value().dump();
+  std::cout << text << "\n}\n";
+  if (!all_ok) throw std::runtime_error("simulate: the program stopped (see messages)");
 }
 
 }  // namespace
@@ -146,8 +181,11 @@ void add_simulate_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("simulate", "run a robot program through the virtual controller");
   sub->add_option("--model", a->model, "robot model file")->required();
   sub->add_option("--program", a->program, "robot program file (docs/program-format.md)")->required();
-  sub->add_option("--planner", a->planner, "smooth or ramp for every motion (default: the program's)")
-      ->check(CLI::IsMember({"smooth", "ramp"}));
+  sub->add_option(
+         "--planner", a->planner,
+         "smooth or ramp for every motion (default: the program's); both: run each, summaries side by "
+         "side as [smooth, ramp], traces FILE_smooth.csv and FILE_ramp.csv")
+      ->check(CLI::IsMember({"smooth", "ramp", "both"}));
   sub->add_option("--dynamics", a->dynamics, "ode (default), reference, or none (kinematic only)")
       ->check(CLI::IsMember({"ode", "reference", "none"}));
   sub->add_option("--payload-kg", a->payload_kg, "point mass at the TCP [kg] (default 0)");

@@ -361,7 +361,16 @@ TEST(Cli, SimulateAProgram) {
   EXPECT_EQ(header.rfind("t,q_cmd1,", 0), 0u);
   EXPECT_NE(header.find(",tau_motor6,tcp_cmd_x,tcp_cmd_y,tcp_cmd_z,tcp_act_x,tcp_act_y,tcp_act_z,status"),
             std::string::npos);
-  for (const char* s : {"_none.csv", "_a.csv", "_b.csv"}) std::remove((stem + s).c_str());
+  const CliRun both = rds("simulate " + kPuma + prog + " --planner both --out " + stem + ".csv");
+  ASSERT_EQ(both.exit_code, 0) << both.err;
+  const auto jb = both.json();
+  EXPECT_EQ(jb["planner"], nlohmann::json({"smooth", "ramp"}));
+  EXPECT_EQ(jb["cycle_time_s"][0], j["cycle_time_s"]);  // the smooth column is the program's own run
+  EXPECT_LT(jb["cycle_time_s"][1].get<double>(), jb["cycle_time_s"][0].get<double>());
+  EXPECT_EQ(slurp(stem + "_smooth.csv"), slurp(stem + "_a.csv"));
+  EXPECT_FALSE(slurp(stem + "_ramp.csv").empty());
+  for (const char* s : {"_none.csv", "_a.csv", "_b.csv", "_smooth.csv", "_ramp.csv"})
+    std::remove((stem + s).c_str());
   EXPECT_EQ(rds("simulate " + kPuma + prog + " --dynamics mujoco").exit_code, 2);
   EXPECT_EQ(rds("simulate " + kPuma + prog + " --payload-kg -1").exit_code, 2);
 }
