@@ -42,6 +42,7 @@ class Interpolator {
   const PlannerSettings& settings() const { return settings_; }
   void set_override_speed(double fraction) { settings_.override_speed = fraction; }  // motions added next
   int motions_added() const { return count_; }
+  bool busy() const { return !ready_.empty() || pending_.has_value(); }  // samples still to come
 
  private:
   void emit(const PlannedMotion& m, int from, int to, long c0);  // its samples [from, to) at cycle c0 + k

@@ -4,6 +4,7 @@
 
 #include "sim/control/design.hpp"
 #include "sim/dynamics/backend.hpp"
+#include "sim/dynamics/dynamics_data.hpp"
 #include "sim/kinematics/forward_kinematics.hpp"
 #include "sim/rcs/fine_interpolation.hpp"
 #include "sim/rcs/validate_motion.hpp"
@@ -59,7 +60,7 @@ Expected<std::unique_ptr<Session>> Session::initialize(RobotModelPtr model, cons
 }
 
 Session::Session(RobotModelPtr model, const SessionOptions& options, std::vector<CascadeGains> gains)
-    : model_(std::move(model)), options_(options), gains_(std::move(gains)) {}
+    : model_(std::move(model)), ik_(model_), options_(options), gains_(std::move(gains)) {}
 
 RrsStatus Session::fail(RrsStatus s, const std::string& text) {
   messages_.push_back({Severity::Error, RcsCode::InvalidRequest, text, 0});
@@ -223,6 +224,63 @@ RrsStatus Session::set_next_target(int target_id, const Target& target) {
       m.approx = Approx{criterion_.dis_m, criterion_.vel_fraction, criterion_.ori_rad, std::nullopt};
   }
   return set_next_target(m);
+}
+
+Session::RobotStamp Session::robot_stamp() const {
+  return {model_->name, "RDS virtual controller (RCS interpolator, P-PI-PT1 cascade)",
+          "rds 0.2 (rds-program/1, rds-model/1), dynamics " + options_.dynamics};
+}
+
+RrsStatus Session::forward_kinematic(const VecX& q, Iso3& X_WT, int& status, int& turn) {
+  if (q.size() != model_->nq || !q.allFinite())
+    return fail(RrsStatus::InvalidArgument,
+                "GET_FORWARD_KINEMATIC: needs " + std::to_string(model_->nq) + " finite joint values");
+  X_WT = tcp_in_world(*model_, q);
+  status = ik_.status_bits(q).value_or(0);
+  turn = ik_.turn_bits(q);
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::inverse_kinematic(const Target& pose, const VecX& seed, VecX& q) {
+  if (!pose.X_WT || !pose.X_WT->matrix().allFinite())
+    return fail(RrsStatus::InvalidArgument, "GET_INVERSE_KINEMATIC: needs a finite pose");
+  if (seed.size() != 0 && (seed.size() != model_->nq || !seed.allFinite()))
+    return fail(RrsStatus::InvalidArgument, "GET_INVERSE_KINEMATIC: the seed needs " +
+                                                std::to_string(model_->nq) + " finite joint values");
+  IkRequest req;
+  req.X_WT = *pose.X_WT;
+  req.seed = seed.size() ? seed : last_.q.size() ? last_.q : model_->home;
+  req.status = pose.status;
+  req.turn = pose.turn;
+  const IkResult r = ik_.solve(req);
+  if (r.solutions.empty()) return fail(RrsStatus::MotionRefused, "GET_INVERSE_KINEMATIC: " + r.error);
+  q = r.solutions.front().q;
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::set_interpolation_time(double ipo) {
+  if (interpolator_ && interpolator_->busy())
+    return fail(RrsStatus::WrongState, "SET_INTERPOLATION_TIME: motions are queued; wait for the final step");
+  PlannerSettings next = options_.planner;
+  next.ipo_cycle = ipo;
+  const double n = ipo / options_.substep;
+  if (auto bad = validate_settings(next))
+    return fail(RrsStatus::InvalidArgument, "SET_INTERPOLATION_TIME: " + bad->text());
+  if (n < 1 || std::fabs(n - std::round(n)) > 1e-9 * n)
+    return fail(RrsStatus::InvalidArgument,
+                "SET_INTERPOLATION_TIME: must be a whole multiple of the substep (" +
+                    format_text("%g", options_.substep) + " s)");
+  options_.planner = next;
+  substeps_ = static_cast<int>(std::lround(n));
+  if (interpolator_) interpolator_ = std::make_unique<Interpolator>(model_, next, last_.q);
+  seen_ = 0;
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::set_tcp_wrench(const Vec6& w) {
+  if (!w.allFinite()) return fail(RrsStatus::InvalidArgument, "SET_TCP_WRENCH: needs 6 finite values");
+  if (dynamics_) dynamics_->options().tool_wrench = flange_wrench_from_tcp(*model_, w);
+  return RrsStatus::Ok;
 }
 
 std::optional<RcsMessage> Session::get_message() {

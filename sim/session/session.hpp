@@ -76,8 +76,25 @@ class Session {
   RrsStatus cancel_flyby_criteria();                       // CANCEL_FLYBY_CRITERIA
   RrsStatus set_next_target(int target_id, const Target& target);  // SET_NEXT_TARGET
   int current_target_id() const { return last_.motion; }           // GET_CURRENT_TARGETID
-  RrsStatus get_next_step(StepOutput& out);                        // one IPO cycle
-  void finish_program();  // no more targets: a pending fly-by stops exactly
+
+  // Identification and kinematics (no state needed).
+  struct RobotStamp {
+    std::string manipulator, controller, software;
+  };
+  RobotStamp robot_stamp() const;                                   // GET_ROBOT_STAMP
+  const VecX& home_joint_position() const { return model_->home; }  // GET_HOME_JOINT_POSITION [rad]
+  // GET_FORWARD_KINEMATIC: the TCP in the world for joints q, with KUKA Status/Turn.
+  RrsStatus forward_kinematic(const VecX& q, Iso3& X_WT, int& status, int& turn);
+  // GET_INVERSE_KINEMATIC: joints for a TCP pose (optionally in a given Status/Turn), nearest to `seed`.
+  RrsStatus inverse_kinematic(const Target& pose, const VecX& seed, VecX& q);
+  // SET_INTERPOLATION_TIME: the IPO cycle [s]; only while no motion is queued (a whole multiple of the
+  // substep).
+  RrsStatus set_interpolation_time(double ipo_cycle);
+  // SET_TCP_WRENCH (beyond RRS): the wrench [fx fy fz mx my mz] the tool exerts on its surroundings at the
+  // TCP, in TCP axes [N, N·m] (e.g. a process force); no effect without dynamics.
+  RrsStatus set_tcp_wrench(const Vec6& wrench);
+  RrsStatus get_next_step(StepOutput& out);  // one IPO cycle
+  void finish_program();                     // no more targets: a pending fly-by stops exactly
   // SET_PAYLOAD_PARAMETER: a rigid load on the flange (COM and inertia in flange axes); no effect without
   // dynamics.
   RrsStatus set_payload(const Payload& payload);
@@ -94,6 +111,7 @@ class Session {
   void collect_messages();
   RrsStatus advance(const IpoSample& target, StepOutput& out);
   RobotModelPtr model_;
+  InverseKinematics ik_;
   SessionOptions options_;
   std::vector<CascadeGains> gains_;
   std::unique_ptr<Dynamics> dynamics_;

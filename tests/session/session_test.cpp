@@ -9,6 +9,7 @@
 
 #include "sim/control/design.hpp"
 #include "sim/kinematics/forward_kinematics.hpp"
+#include "sim/kinematics/jacobian.hpp"
 #include "tests/rcs/rcs_fixture.hpp"
 
 namespace rds {
@@ -246,6 +247,69 @@ TEST_F(SessionTest, OutOfRangeServiceArgumentsAreErrors) {
   p.q_start = q0;
   p.motions = {lin(shifted(Vec3(0, 0.1, 0)))};
   EXPECT_EQ(run(*s).size() + 1, plan_program(m, p).samples.size());
+}
+
+TEST_F(SessionTest, IdentificationKinematicsAndInterpolationTime) {
+  auto s = open("none");
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->robot_stamp().manipulator, "puma560");
+  EXPECT_EQ(s->home_joint_position(), m->home);
+  Iso3 X;
+  int status = -1, turn = -1;
+  ASSERT_EQ(s->forward_kinematic(q0, X, status, turn), RrsStatus::Ok);
+  EXPECT_LT((X.matrix() - X0.matrix()).norm(), 1e-15);
+  EXPECT_EQ(status, *ik.status_bits(q0));
+  EXPECT_EQ(turn, ik.turn_bits(q0));
+  VecX q;
+  ASSERT_EQ(s->inverse_kinematic(Target{std::nullopt, X, status, turn}, VecX(), q), RrsStatus::Ok);
+  EXPECT_LT((q - q0).norm(), 1e-9);
+  EXPECT_EQ(s->forward_kinematic(VecX::Zero(3), X, status, turn), RrsStatus::InvalidArgument);
+  Iso3 far = X0;
+  far.translation() += Vec3(3, 0, 0);
+  EXPECT_EQ(s->inverse_kinematic(Target{std::nullopt, far, std::nullopt, std::nullopt}, VecX(), q),
+            RrsStatus::MotionRefused);
+  // The IPO cycle: KUKA's IPO_FAST, then every step is 4 ms; not while motions are queued.
+  ASSERT_EQ(s->set_interpolation_time(0.004), RrsStatus::Ok);
+  ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
+  ASSERT_EQ(s->set_next_target(ptp(deg({0, 40, -120, 0, 30, 0}))), RrsStatus::Ok);
+  EXPECT_EQ(s->set_interpolation_time(0.012), RrsStatus::WrongState);
+  const std::vector<StepOutput> outs = run(*s);
+  EXPECT_NEAR(outs[0].elapsed_s, 0.004, 1e-15);
+  EXPECT_NEAR(outs.back().elapsed_s, 0.004 * outs.size(), 1e-12);
+  EXPECT_EQ(s->set_interpolation_time(0.0041), RrsStatus::InvalidArgument);  // not a multiple of 0.25 ms
+}
+
+TEST_F(SessionTest, ATcpWrenchIsHeldByTheDrives) {
+  // Standing still, the drives must hold the tool's push: Δτ_link = Jᵀ·w, up to what static friction takes
+  // (at rest it carries up to the Coulomb torque |i|·T_c, so the integrators may stop anywhere in that band).
+  const Vec6 w = (Vec6() << 0, 0, -80, 0, 0, 0).finished();  // 80 N down at the TCP (TCP axes)
+  VecX tau[2];
+  for (int k = 0; k < 2; ++k) {
+    auto s = open("reference");
+    ASSERT_TRUE(s);
+    ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
+    if (k == 1) ASSERT_EQ(s->set_tcp_wrench(w), RrsStatus::Ok);
+    ASSERT_EQ(s->set_next_target(ptp(q0)), RrsStatus::Ok);
+    StepOutput out;
+    for (int j = 0; j < 150; ++j) ASSERT_GE(static_cast<int>(s->get_next_step(out)), 0);
+    tau[k] = out.tau_motor;
+    for (int i = 0; i < 6; ++i) tau[k][i] *= m->drives[i].gear_ratio;  // link side
+  }
+  const Iso3 X = tcp_in_world(*m, q0);
+  Vec6 w_world;
+  w_world << X.linear() * w.head<3>(), X.linear() * w.tail<3>();
+  const VecX expected = geometric_jacobian(*m, q0).transpose() * w_world;
+  const VecX got = tau[1] - tau[0];
+  for (int i = 0; i < 6; ++i) {
+    const DriveParams& d = m->drives[i];
+    const double band = d.abs_ratio() * std::max(d.coulomb_positive, d.coulomb_negative);
+    EXPECT_LE(std::fabs(got[i] - expected[i]), band + 1e-3)
+        << "A" << i + 1 << ": " << got[i] << " vs " << expected[i];
+  }
+  EXPECT_GT(got[1] / expected[1], 0.5);  // A2 and A3 carry most of it, with the right sign
+  EXPECT_GT(got[2] / expected[2], 0.5);
+  auto s = open("none");
+  EXPECT_EQ(s->set_tcp_wrench(Vec6::Constant(std::nan(""))), RrsStatus::InvalidArgument);
 }
 
 }  // namespace
