@@ -7,10 +7,10 @@ endif()
 # Debian's mujoco::mujoco wants OpenGL (find_dependency) and /usr/include/libqhull_r/: scripts/install-deps.sh
 # installs libgl-dev, libopengl-dev, libglx-dev and libqhull-dev for it.
 add_library(rds_bench_common STATIC mujoco_arm.cpp)
-target_link_libraries(rds_bench_common PUBLIC rds_control rds_rcs mujoco::mujoco benchmark::benchmark)
+target_link_libraries(rds_bench_common PUBLIC rds_session mujoco::mujoco benchmark::benchmark)
 target_compile_definitions(rds_bench_common PUBLIC RDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-foreach(layer kinematics dynamics ode control rcs)
+foreach(layer kinematics dynamics ode control rcs session)
   add_executable(bench_${layer} bench_${layer}.cpp)
   target_link_libraries(bench_${layer} PRIVATE rds_bench_common)
 endforeach()

@@ -14,13 +14,13 @@ generator=()
 if [ ! -f "$build/CMakeCache.txt" ] && command -v ninja >/dev/null; then generator=(-G Ninja); fi
 cmake -S "$root" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DRDS_BUILD_BENCH=ON \
   -DRDS_BUILD_TESTS=OFF >/dev/null
-cmake --build "$build" --target bench_kinematics bench_dynamics bench_ode bench_control bench_rcs ode_accuracy -j "${JOBS:-$(nproc)}"
+cmake --build "$build" --target bench_kinematics bench_dynamics bench_ode bench_control bench_rcs bench_session ode_accuracy -j "${JOBS:-$(nproc)}"
 
 cpu="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
 echo "bench.sh: $(date -u +%F) | $cpu, $(nproc) cores | $(uname -sr) | $(. /etc/os-release && echo "$PRETTY_NAME")"
 echo "bench.sh: load average $(cut -d' ' -f1-3 /proc/loadavg) (figures are only meaningful on an idle machine)"
 
-for layer in kinematics dynamics ode control rcs; do
+for layer in kinematics dynamics ode control rcs session; do
   echo
   echo "=== bench_$layer"
   "$build/bench/bench_$layer" --benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true \
@@ -30,7 +30,7 @@ done
 
 echo
 echo "=== summary (mean of $reps repetitions; p99 / max of single calls, worst repetition; µs)"
-for layer in kinematics dynamics ode control rcs; do
+for layer in kinematics dynamics ode control rcs session; do
   grep '^|' "$build/bench_$layer.txt" | { [ "$layer" = kinematics ] && cat || tail -n +3; }
 done
 echo "bench.sh: load average after the run $(cut -d' ' -f1-3 /proc/loadavg)"
