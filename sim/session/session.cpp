@@ -82,9 +82,10 @@ RrsStatus Session::set_initial_position(const VecX& q) {
       return fail(RrsStatus::InvalidArgument,
                   "SET_INITIAL_POSITION: " + m.joint_names[k] + " is outside its position limits");
   interpolator_ = std::make_unique<Interpolator>(model_, options_.planner, q);
-  seen_ = 0;
+    seen_ = 0;
   last_ = {0.0, q, VecX::Zero(m.nq), VecX::Zero(m.nq), tcp_in_world(m, q), 0};
   diverged_ = false;
+  circ_via_.reset();  // a half-given CIRC does not survive a restart
   if (dynamics_) {
     RobotState start;
     start.q = q;
