@@ -1,6 +1,8 @@
 #include "sim/session/session.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 #include "sim/control/design.hpp"
 #include "sim/dynamics/backend.hpp"
@@ -73,6 +75,7 @@ void Session::collect_messages() {
 }
 
 RrsStatus Session::set_initial_position(const VecX& q) {
+  if (terminated_) return fail(RrsStatus::WrongState, "SET_INITIAL_POSITION after TERMINATE");
   const RobotModel& m = *model_;
   if (q.size() != m.nq || !q.allFinite())
     return fail(RrsStatus::InvalidArgument,
@@ -82,25 +85,127 @@ RrsStatus Session::set_initial_position(const VecX& q) {
       return fail(RrsStatus::InvalidArgument,
                   "SET_INITIAL_POSITION: " + m.joint_names[k] + " is outside its position limits");
   interpolator_ = std::make_unique<Interpolator>(model_, options_.planner, q);
-    seen_ = 0;
+  seen_ = 0;
   last_ = {0.0, q, VecX::Zero(m.nq), VecX::Zero(m.nq), tcp_in_world(m, q), 0};
   diverged_ = false;
   circ_via_.reset();  // a half-given CIRC does not survive a restart
-  if (dynamics_) {
-    RobotState start;
-    start.q = q;
-    start.qd = VecX::Zero(m.nq);
-    VecX limit = VecX::Constant(m.nq, options_.following_error_max);
-    for (int k = 0; k < m.nq && options_.following_error_max == 0; ++k)
-      limit[k] = 2 * m.limits[k].qd_max / gains_[k].K_PP;
-    CascadeParams params = cascade_params(m, gains_);
-    params.velocity_feedforward = options_.velocity_feedforward;
-    loop_ = std::make_unique<ClosedLoop>(model_, *dynamics_, params, start, limit);
+  RobotState start;
+  start.q = q;
+  start.qd = VecX::Zero(m.nq);
+  rebuild_loop(start);
+  return RrsStatus::Ok;
+}
+
+void Session::rebuild_loop(const RobotState& state) {
+  if (!dynamics_) return;
+  const RobotModel& m = *model_;
+  VecX limit = VecX::Constant(m.nq, options_.following_error_max);
+  for (int k = 0; k < m.nq && options_.following_error_max == 0; ++k)
+    limit[k] = 2 * m.limits[k].qd_max / gains_[k].K_PP;
+  CascadeParams params = cascade_params(m, gains_);
+  params.velocity_feedforward = options_.velocity_feedforward;
+  loop_ = std::make_unique<ClosedLoop>(model_, *dynamics_, params, state, limit);
+}
+
+std::vector<std::string> Session::rcs_parameter_ids() const {
+  std::vector<std::string> ids = {"robot", "dynamics", "ipo_cycle_s", "substep_s", "override_speed"};
+  for (const std::string& axis : model_->joint_names)
+    for (const char* p : {".K_PP", ".K_P", ".K_I", ".q_min_rad", ".q_max_rad", ".qd_max_rad_s",
+                          ".qdd_max_rad_s2", ".gear_ratio", ".motor_torque_max_Nm"})
+      ids.push_back(axis + p);
+  return ids;
+}
+
+RrsStatus Session::get_rcs_data(const std::string& id, RcsParameter& out) {
+  auto num = [](double v) { return format_text("%.17g", v); };
+  out = {id, {}, false};
+  const RobotModel& m = *model_;
+  if (id == "robot")
+    out.contents = m.name;
+  else if (id == "dynamics")
+    out.contents = options_.dynamics;
+  else if (id == "ipo_cycle_s")
+    out.contents = num(options_.planner.ipo_cycle), out.writable = true;
+  else if (id == "substep_s")
+    out.contents = num(options_.substep);
+  else if (id == "override_speed")
+    out.contents = num(options_.planner.override_speed), out.writable = true;
+  else {
+    const size_t dot = id.find('.');
+    const auto axis = std::find(m.joint_names.begin(), m.joint_names.end(), id.substr(0, dot));
+    if (dot == std::string::npos || axis == m.joint_names.end())
+      return fail(RrsStatus::InvalidArgument, "GET_RCS_DATA: no parameter \"" + id + "\"");
+    const int k = static_cast<int>(axis - m.joint_names.begin());
+    const std::string p = id.substr(dot + 1);
+    const bool gains = !gains_.empty();
+    if (p == "K_PP" && gains)
+      out.contents = num(gains_[k].K_PP), out.writable = true;
+    else if (p == "K_P" && gains)
+      out.contents = num(gains_[k].K_P), out.writable = true;
+    else if (p == "K_I" && gains)
+      out.contents = num(gains_[k].K_I), out.writable = true;
+    else if (p == "q_min_rad")
+      out.contents = num(m.limits[k].q_min);
+    else if (p == "q_max_rad")
+      out.contents = num(m.limits[k].q_max);
+    else if (p == "qd_max_rad_s")
+      out.contents = num(m.limits[k].qd_max);
+    else if (p == "qdd_max_rad_s2")
+      out.contents = num(m.limits[k].qdd_max);
+    else if (p == "gear_ratio")
+      out.contents = num(m.drives[k].gear_ratio);
+    else if (p == "motor_torque_max_Nm")
+      out.contents = num(m.drives[k].motor_torque_max);
+    else
+      return fail(RrsStatus::InvalidArgument, "GET_RCS_DATA: no parameter \"" + id + "\"");
   }
   return RrsStatus::Ok;
 }
 
+RrsStatus Session::modify_rcs_data(const std::string& id, const std::string& contents) {
+  RcsParameter current;
+  if (get_rcs_data(id, current) != RrsStatus::Ok) return RrsStatus::InvalidArgument;
+  if (!current.writable)
+    return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: \"" + id + "\" is read-only");
+  char* end = nullptr;
+  const double v = std::strtod(contents.c_str(), &end);
+  if (contents.empty() || *end != '\0' || !std::isfinite(v))
+    return fail(RrsStatus::InvalidArgument,
+                "MODIFY_RCS_DATA: \"" + id + "\" needs a number, got \"" + contents + "\"");
+  if (id == "ipo_cycle_s") return set_interpolation_time(v);
+  if (id == "override_speed") return set_override_speed(v);
+  if (busy())
+    return fail(RrsStatus::WrongState, "MODIFY_RCS_DATA: motions are queued; wait for the final step");
+  if (!(v > 0)) return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: \"" + id + "\" must be > 0");
+  const int k = static_cast<int>(
+      std::find(model_->joint_names.begin(), model_->joint_names.end(), id.substr(0, id.find('.'))) -
+      model_->joint_names.begin());
+  const std::string p = id.substr(id.find('.') + 1);
+  CascadeGains g = gains_[k];
+  (p == "K_PP" ? g.K_PP : p == "K_P" ? g.K_P : g.K_I) = v;
+  if (auto d = analyse_gains(axis_plant(*model_, k, true, model_->home), g); !d)
+    return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: " + id + " = " + contents + ": " + d.error());
+  gains_[k] = g;
+  if (loop_) rebuild_loop(loop_->state());  // standing still: the integrators start afresh
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::reset() {
+  if (terminated_) return RrsStatus::WrongState;
+  messages_.clear();
+  if (!interpolator_) return RrsStatus::Ok;
+  return set_initial_position(last_.q);
+}
+
+void Session::terminate() {
+  terminated_ = true;
+  loop_.reset();
+  dynamics_.reset();
+  interpolator_.reset();
+}
+
 RrsStatus Session::set_next_target(const MotionSpec& motion) {
+  if (terminated_) return fail(RrsStatus::WrongState, "SET_NEXT_TARGET after TERMINATE");
   if (!interpolator_) return fail(RrsStatus::WrongState, "SET_NEXT_TARGET before SET_INITIAL_POSITION");
   if (diverged_)
     return fail(RrsStatus::WrongState,
@@ -292,6 +397,7 @@ std::optional<RcsMessage> Session::get_message() {
 }
 
 RrsStatus Session::get_next_step(StepOutput& out) {
+  if (terminated_) return fail(RrsStatus::WrongState, "GET_NEXT_STEP after TERMINATE");
   if (!interpolator_) return fail(RrsStatus::WrongState, "GET_NEXT_STEP before SET_INITIAL_POSITION");
   if (diverged_)
     return fail(RrsStatus::WrongState,

@@ -90,6 +90,20 @@ class Session {
   // SET_INTERPOLATION_TIME: the IPO cycle [s]; only while no motion is queued (a whole multiple of the
   // substep).
   RrsStatus set_interpolation_time(double ipo_cycle);
+  // GET_RCS_DATA / MODIFY_RCS_DATA: machine data and controller settings by parameter id, as text
+  // ("ipo_cycle_s", "override_speed", "A2.K_PP", "A2.qd_max_rad_s", … — rcs_parameter_ids() lists them in
+  // GET_RCS_DATA's first/next order). Writable ones change only while no motion is queued.
+  struct RcsParameter {
+    std::string id, contents;
+    bool writable = false;
+  };
+  std::vector<std::string> rcs_parameter_ids() const;
+  RrsStatus get_rcs_data(const std::string& id, RcsParameter& out);
+  RrsStatus modify_rcs_data(const std::string& id, const std::string& contents);
+  // RESET: drops the queued motions and messages; the robot stands at its last command position.
+  RrsStatus reset();
+  // TERMINATE: the session takes no further calls (wrong state) and releases its dynamics.
+  void terminate();
   // SET_TCP_WRENCH (beyond RRS): the wrench [fx fy fz mx my mz] the tool exerts on its surroundings at the
   // TCP, in TCP axes [N, N·m] (e.g. a process force); no effect without dynamics.
   RrsStatus set_tcp_wrench(const Vec6& wrench);
@@ -110,6 +124,8 @@ class Session {
   RrsStatus set_positive(const char* service, double x, double hi, const char* unit, double& field);
   void collect_messages();
   RrsStatus advance(const IpoSample& target, StepOutput& out);
+  bool busy() const { return interpolator_ && interpolator_->busy(); }
+  void rebuild_loop(const RobotState& state);
   RobotModelPtr model_;
   InverseKinematics ik_;
   SessionOptions options_;
@@ -125,6 +141,7 @@ class Session {
   int substeps_ = 1;
   size_t seen_ = 0;  // interpolator messages already queued
   bool diverged_ = false;
+  bool terminated_ = false;
   std::deque<RcsMessage> messages_;
 };
 

@@ -312,5 +312,52 @@ TEST_F(SessionTest, ATcpWrenchIsHeldByTheDrives) {
   EXPECT_EQ(s->set_tcp_wrench(Vec6::Constant(std::nan(""))), RrsStatus::InvalidArgument);
 }
 
+TEST_F(SessionTest, MachineDataByParameterIdResetAndTerminate) {
+  auto s = open("ode");
+  ASSERT_TRUE(s);
+  const std::vector<std::string> ids = s->rcs_parameter_ids();
+  EXPECT_EQ(ids.size(), 5u + 6 * 9);
+  Session::RcsParameter p;
+  for (const std::string& id : ids) EXPECT_EQ(s->get_rcs_data(id, p), RrsStatus::Ok) << id;
+  ASSERT_EQ(s->get_rcs_data("A2.K_PP", p), RrsStatus::Ok);
+  EXPECT_TRUE(p.writable);
+  EXPECT_DOUBLE_EQ(std::stod(p.contents), (*model_gains(*m))[1].K_PP);
+  ASSERT_EQ(s->get_rcs_data("ipo_cycle_s", p), RrsStatus::Ok);
+  EXPECT_EQ(p.contents, "0.012");
+  EXPECT_EQ(s->get_rcs_data("A7.K_PP", p), RrsStatus::InvalidArgument);
+  EXPECT_EQ(s->modify_rcs_data("A2.qd_max_rad_s", "3"), RrsStatus::InvalidArgument);  // read-only
+  EXPECT_EQ(s->modify_rcs_data("A2.K_PP", "fast"), RrsStatus::InvalidArgument);
+  EXPECT_EQ(s->modify_rcs_data("A2.K_PP", "-4"), RrsStatus::InvalidArgument);
+  ASSERT_EQ(s->modify_rcs_data("A2.K_PP", "5"), RrsStatus::Ok);
+  ASSERT_EQ(s->get_rcs_data("A2.K_PP", p), RrsStatus::Ok);
+  EXPECT_EQ(p.contents, "5");
+  ASSERT_EQ(s->modify_rcs_data("ipo_cycle_s", "0.004"), RrsStatus::Ok);
+  // A2 now trails a long slow move by v/K_PP with the new K_PP (2 s at 33°/s: the lag reaches steady state).
+  ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
+  MotionSpec slow = ptp(deg({10, 110, -135, 15, 40, -15}));
+  slow.speeds.vel_axis = 0.3;
+  ASSERT_EQ(s->set_next_target(slow), RrsStatus::Ok);
+  EXPECT_EQ(s->modify_rcs_data("A2.K_P", "0.1"), RrsStatus::WrongState);  // not while moving
+  StepOutput out;
+  double lag = 0, v = 0;
+  VecX prev = q0;
+  while (s->get_next_step(out) == RrsStatus::Ok) {
+    lag = std::max(lag, std::fabs(out.following_error[1]));
+    v = std::max(v, std::fabs(out.q_cmd[1] - prev[1]) / 0.004);
+    prev = out.q_cmd;
+  }
+  EXPECT_NEAR(lag, v / 5, 0.05 * v / 5);
+  // RESET: queue and messages gone, standing at the last command.
+  ASSERT_EQ(s->set_next_target(ptp(q0)), RrsStatus::Ok);
+  ASSERT_EQ(s->get_next_step(out), RrsStatus::Ok);
+  EXPECT_GT(s->message_count(), 0);
+  ASSERT_EQ(s->reset(), RrsStatus::Ok);
+  EXPECT_EQ(s->message_count(), 0);
+  EXPECT_EQ(s->get_next_step(out), RrsStatus::FinalStep);  // nothing queued any more
+  s->terminate();
+  EXPECT_EQ(s->get_next_step(out), RrsStatus::WrongState);
+  EXPECT_EQ(s->set_initial_position(q0), RrsStatus::WrongState);
+}
+
 }  // namespace
 }  // namespace rds
