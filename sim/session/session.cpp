@@ -53,12 +53,68 @@ Expected<std::unique_ptr<Session>> Session::initialize(RobotModelPtr model, cons
   }
   std::unique_ptr<Session> s(new Session(std::move(model), o, std::move(gains)));
   s->substeps_ = static_cast<int>(std::lround(n));
-  if (o.dynamics != "none") {
-    auto d = make_dynamics(o.dynamics, s->model_);
-    if (!d) return Error{"INITIALIZE: " + d.error()};
-    s->dynamics_ = std::move(d).value();
-  }
+  if (const std::string bad = s->make_world(); !bad.empty()) return Error{"INITIALIZE: " + bad};
   return s;
+}
+
+std::string Session::make_world() {
+  dynamics_.reset();
+  loop_.reset();
+  if (options_.dynamics == "none") return {};
+  if (gains_.empty()) {
+    auto g = model_gains(*model_);
+    if (!g) return g.error();
+    gains_ = std::move(g).value();
+  }
+  auto d = make_dynamics(options_.dynamics, model_);
+  if (!d) return d.error();
+  dynamics_ = std::move(d).value();
+  if (payload_.mass > 0 && dynamics_->set_payload(payload_) != Status::Ok) return dynamics_->error_message();
+  dynamics_->options().tool_wrench = flange_wrench_from_tcp(*model_, tcp_wrench_);
+  return {};
+}
+
+RrsStatus Session::select_dynamics(const std::string& dynamics) {
+  if (busy())
+    return fail(RrsStatus::WrongState, "SELECT_DYNAMICS: motions are queued; wait for the final step");
+  if (dynamics != "ode" && dynamics != "reference" && dynamics != "none")
+    return fail(RrsStatus::InvalidArgument, "SELECT_DYNAMICS: \"ode\", \"reference\" or \"none\"");
+  RobotState state;  // continue from where the arm stands (at rest on the last command without dynamics)
+  state.q = loop_ ? loop_->state().q : last_.q;
+  state.qd = loop_ ? loop_->state().qd : VecX::Zero(model_->nq);
+  state.time = last_.t;
+  const std::string before = options_.dynamics;
+  options_.dynamics = dynamics;
+  if (const std::string bad = make_world(); !bad.empty()) {
+    options_.dynamics = before;
+    make_world();
+    return fail(RrsStatus::InvalidArgument, "SELECT_DYNAMICS: " + bad);
+  }
+  if (interpolator_ && state.q.size()) rebuild_loop(state);
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::select_work_frames(const Iso3& X_WB, const Iso3& X_FT) {
+  if (busy())
+    return fail(RrsStatus::WrongState, "SELECT_WORK_FRAMES: motions are queued; wait for the final step");
+  for (const Iso3* X : {&X_WB, &X_FT})
+    if (!X->matrix().allFinite() || (X->linear().transpose() * X->linear() - Mat3::Identity()).norm() > 1e-9)
+      return fail(RrsStatus::InvalidArgument, "SELECT_WORK_FRAMES: frames must be finite rigid transforms");
+  auto changed = std::make_shared<RobotModel>(*model_);
+  changed->base = X_WB;
+  changed->tool = X_FT;
+  RobotState state;
+  if (loop_) state = loop_->state();
+  model_ = std::move(changed);
+  ik_ = InverseKinematics(model_);
+  if (const std::string bad = make_world(); !bad.empty()) return fail(RrsStatus::InvalidArgument, bad);
+  if (interpolator_) {
+    interpolator_ = std::make_unique<Interpolator>(model_, options_.planner, last_.q);
+    seen_ = 0;
+    last_.X_WT = tcp_in_world(*model_, last_.q);
+    if (state.q.size()) rebuild_loop(state);
+  }
+  return RrsStatus::Ok;
 }
 
 Session::Session(RobotModelPtr model, const SessionOptions& options, std::vector<CascadeGains> gains)
@@ -224,6 +280,7 @@ void Session::finish_program() {
 RrsStatus Session::set_payload(const Payload& payload) {
   if (auto bad = validate_payload(payload))
     return fail(RrsStatus::InvalidArgument, "SET_PAYLOAD_PARAMETER: " + *bad);
+  payload_ = payload;
   if (dynamics_ && dynamics_->set_payload(payload) != Status::Ok)
     return fail(RrsStatus::InvalidArgument, "SET_PAYLOAD_PARAMETER: " + dynamics_->error_message());
   return RrsStatus::Ok;
@@ -385,6 +442,7 @@ RrsStatus Session::set_interpolation_time(double ipo) {
 
 RrsStatus Session::set_tcp_wrench(const Vec6& w) {
   if (!w.allFinite()) return fail(RrsStatus::InvalidArgument, "SET_TCP_WRENCH: needs 6 finite values");
+  tcp_wrench_ = w;
   if (dynamics_) dynamics_->options().tool_wrench = flange_wrench_from_tcp(*model_, w);
   return RrsStatus::Ok;
 }

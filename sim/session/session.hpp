@@ -100,6 +100,12 @@ class Session {
   std::vector<std::string> rcs_parameter_ids() const;
   RrsStatus get_rcs_data(const std::string& id, RcsParameter& out);
   RrsStatus modify_rcs_data(const std::string& id, const std::string& contents);
+  // SELECT_DYNAMICS (beyond RRS): "ode", "reference" or "none", while no motion is queued; the arm continues
+  // from where it stands.
+  RrsStatus select_dynamics(const std::string& dynamics);
+  // SELECT_WORK_FRAMES: the robot base in the world and the TCP in the flange frame, while no motion is
+  // queued (targets given afterwards are in the new frames).
+  RrsStatus select_work_frames(const Iso3& X_WB, const Iso3& X_FT);
   // RESET: drops the queued motions and messages; the robot stands at its last command position.
   RrsStatus reset();
   // TERMINATE: the session takes no further calls (wrong state) and releases its dynamics.
@@ -126,6 +132,7 @@ class Session {
   RrsStatus advance(const IpoSample& target, StepOutput& out);
   bool busy() const { return interpolator_ && interpolator_->busy(); }
   void rebuild_loop(const RobotState& state);
+  std::string make_world();  // dynamics_ for options_.dynamics and model_, with payload and wrench; "" = ok
   RobotModelPtr model_;
   InverseKinematics ik_;
   SessionOptions options_;
@@ -142,6 +149,8 @@ class Session {
   size_t seen_ = 0;  // interpolator messages already queued
   bool diverged_ = false;
   bool terminated_ = false;
+  Payload payload_;
+  Vec6 tcp_wrench_ = Vec6::Zero();
   std::deque<RcsMessage> messages_;
 };
 

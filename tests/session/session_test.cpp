@@ -359,5 +359,39 @@ TEST_F(SessionTest, MachineDataByParameterIdResetAndTerminate) {
   EXPECT_EQ(s->set_initial_position(q0), RrsStatus::WrongState);
 }
 
+TEST_F(SessionTest, DynamicsAndWorkFramesChangeBetweenMotions) {
+  auto s = open("none");
+  ASSERT_TRUE(s);
+  ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
+  ASSERT_EQ(s->set_next_target(ptp(deg({0, 40, -120, 0, 30, 0}))), RrsStatus::Ok);
+  EXPECT_EQ(s->select_dynamics("ode"), RrsStatus::WrongState);  // not while a motion is queued
+  std::vector<StepOutput> outs = run(*s);
+  EXPECT_EQ(outs.back().following_error.norm(), 0.0);
+  ASSERT_EQ(s->select_dynamics("ode"), RrsStatus::Ok);  // from here on the arm is simulated
+  EXPECT_EQ(s->select_dynamics("mujoco"), RrsStatus::InvalidArgument);
+  ASSERT_EQ(s->set_next_target(ptp(q0)), RrsStatus::Ok);
+  outs = run(*s);
+  double lag = 0;
+  for (const StepOutput& o : outs) lag = std::max(lag, o.following_error.cwiseAbs().maxCoeff());
+  EXPECT_GT(lag, 1e-3);
+  // The robot base 0.5 m further along x: the same joints put the TCP 0.5 m further, targets follow the
+  // frame.
+  Iso3 base = Iso3::Identity();
+  base.translation() = Vec3(0.5, 0, 0);
+  ASSERT_EQ(s->select_work_frames(base, m->tool), RrsStatus::Ok);
+  Iso3 X;
+  int status = 0, turn = 0;
+  ASSERT_EQ(s->forward_kinematic(q0, X, status, turn), RrsStatus::Ok);
+  EXPECT_LT((X.translation() - X0.translation() - Vec3(0.5, 0, 0)).norm(), 1e-12);
+  Iso3 target = X;
+  target.translation() += Vec3(0, 0.1, 0);
+  ASSERT_EQ(s->set_next_target(lin(target)), RrsStatus::Ok);
+  outs = run(*s);
+  EXPECT_LT((outs.back().X_cmd.translation() - target.translation()).norm(), 1e-9);
+  Iso3 sheared = Iso3::Identity();
+  sheared.linear()(0, 1) = 0.3;
+  EXPECT_EQ(s->select_work_frames(sheared, m->tool), RrsStatus::InvalidArgument);
+}
+
 }  // namespace
 }  // namespace rds
