@@ -109,9 +109,7 @@ RrsStatus Session::select_work_frames(const Iso3& X_WB, const Iso3& X_FT) {
   ik_ = InverseKinematics(model_);
   if (const std::string bad = make_world(); !bad.empty()) return fail(RrsStatus::InvalidArgument, bad);
   if (interpolator_) {
-    interpolator_ = std::make_unique<Interpolator>(model_, options_.planner, last_.q);
-    seen_ = 0;
-    last_.X_WT = tcp_in_world(*model_, last_.q);
+    restart_at(last_.q);
     if (state.q.size()) rebuild_loop(state);
   }
   return RrsStatus::Ok;
@@ -143,6 +141,11 @@ RrsStatus Session::set_initial_position(const VecX& q) {
   interpolator_ = std::make_unique<Interpolator>(model_, options_.planner, q);
   seen_ = 0;
   last_ = {0.0, q, VecX::Zero(m.nq), VecX::Zero(m.nq), tcp_in_world(m, q), 0};
+  player_ = std::make_unique<PathPlayer>(model_, options_.planner.ipo_cycle);
+  player_->reset(last_);
+  cancel_when_stopped_ = false;
+  clock_base_ = 0;
+  cycles_ = 0;
   diverged_ = false;
   circ_via_.reset();  // a half-given CIRC does not survive a restart
   RobotState start;
@@ -244,6 +247,54 @@ RrsStatus Session::modify_rcs_data(const std::string& id, const std::string& con
   gains_[k] = g;
   if (loop_) rebuild_loop(loop_->state());  // standing still: the integrators start afresh
   return RrsStatus::Ok;
+}
+
+double Session::stop_ramp() const {
+  double t = 0.05;
+  const VecX& v = player_->path_velocity();
+  for (int k = 0; k < model_->nq && v.size() == model_->nq; ++k)
+    t = std::max(t, 2 * std::fabs(v[k]) / model_->limits[k].qdd_max);
+  return t;
+}
+
+RrsStatus Session::stop_motion() {
+  if (!player_ || terminated_) return fail(RrsStatus::WrongState, "STOP_MOTION before SET_INITIAL_POSITION");
+  player_->set_rate(0, stop_ramp());
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::continue_motion() {
+  if (!player_ || terminated_)
+    return fail(RrsStatus::WrongState, "CONTINUE_MOTION before SET_INITIAL_POSITION");
+  if (cancel_when_stopped_)
+    return fail(RrsStatus::WrongState, "CONTINUE_MOTION: the motion is being cancelled");
+  player_->set_rate(1, stop_ramp());
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::cancel_motion() {
+  if (!player_ || terminated_)
+    return fail(RrsStatus::WrongState, "CANCEL_MOTION before SET_INITIAL_POSITION");
+  player_->set_rate(0, stop_ramp());
+  cancel_when_stopped_ = true;
+  return RrsStatus::Ok;
+}
+
+void Session::restart_at(const VecX& q) {
+  const double t = last_.t;
+  interpolator_ = std::make_unique<Interpolator>(model_, options_.planner, q);
+  seen_ = 0;
+  player_ = std::make_unique<PathPlayer>(model_, options_.planner.ipo_cycle);
+  IpoSample rest = last_;
+  rest.q = q;
+  rest.qd.setZero();
+  rest.qdd.setZero();
+  rest.X_WT = tcp_in_world(*model_, q);
+  player_->reset(rest);
+  last_ = rest;
+  last_.t = t;
+  clock_base_ = t;  // the real-time clock runs on across the restart
+  cycles_ = 0;
 }
 
 RrsStatus Session::reset() {
@@ -435,8 +486,7 @@ RrsStatus Session::set_interpolation_time(double ipo) {
                     format_text("%g", options_.substep) + " s)");
   options_.planner = next;
   substeps_ = static_cast<int>(std::lround(n));
-  if (interpolator_) interpolator_ = std::make_unique<Interpolator>(model_, next, last_.q);
-  seen_ = 0;
+  if (interpolator_) restart_at(last_.q);
   return RrsStatus::Ok;
 }
 
@@ -461,25 +511,20 @@ RrsStatus Session::get_next_step(StepOutput& out) {
     return fail(RrsStatus::WrongState,
                 "GET_NEXT_STEP: the simulation diverged; set the initial position again");
   IpoSample next;
-  const IpoStatus st = interpolator_->next(next);
+  const IpoStatus st = player_->next(*interpolator_, next);
   collect_messages();
-  RrsStatus status = RrsStatus::Ok;
-  if (st == IpoStatus::NeedMoreData) {
-    status = RrsStatus::NeedMoreData;
-    next = last_;                      // no step: report where things are
-  } else if (st == IpoStatus::Idle) {  // standing at the last target: hold it for one more cycle
-    next = last_;
-    const double ipo = options_.planner.ipo_cycle;
-    next.t = static_cast<double>(std::lround(last_.t / ipo) + 1) * ipo;  // on the cycle grid, no drift
-    next.qd.setZero();
-    next.qdd.setZero();
-    status = RrsStatus::FinalStep;
-  } else if (st == IpoStatus::Final) {
-    status = RrsStatus::FinalStep;
-  }
-  if (status != RrsStatus::NeedMoreData) {
+  RrsStatus status = st == IpoStatus::NeedMoreData ? RrsStatus::NeedMoreData
+                     : st == IpoStatus::Final      ? RrsStatus::FinalStep
+                                                   : RrsStatus::Ok;
+  if (status != RrsStatus::NeedMoreData) {  // (need more data: no step, report where things are)
+    next.t = clock_base_ + static_cast<double>(++cycles_) * options_.planner.ipo_cycle;  // no drift
     if (const RrsStatus s = advance(next, out); s != RrsStatus::Ok) return s;
     last_ = next;
+    if (cancel_when_stopped_ && player_->at_rest()) {  // CANCEL_MOTION: stopped on the path, drop the rest
+      cancel_when_stopped_ = false;
+      restart_at(last_.q);
+      status = RrsStatus::FinalStep;
+    }
   }
   out.status = status;
   out.elapsed_s = last_.t;

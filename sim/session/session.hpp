@@ -13,6 +13,7 @@
 #include "sim/control/closed_loop.hpp"
 #include "sim/dynamics/dynamics.hpp"
 #include "sim/rcs/interpolator.hpp"
+#include "sim/session/path_player.hpp"
 
 namespace rds {
 
@@ -106,6 +107,12 @@ class Session {
   // SELECT_WORK_FRAMES: the robot base in the world and the TCP in the flange frame, while no motion is
   // queued (targets given afterwards are in the new frames).
   RrsStatus select_work_frames(const Iso3& X_WB, const Iso3& X_FT);
+  // STOP_MOTION: the robot slows down on its path to a stop (the run-time override ramps to 0 over
+  // 2·max_k |q̇_k|/q̈_max,k, at least 50 ms); CONTINUE_MOTION: back to full speed the same way; CANCEL_MOTION:
+  // stop on the path, then the queued motions are dropped and the robot stands where it stopped.
+  RrsStatus stop_motion();
+  RrsStatus continue_motion();
+  RrsStatus cancel_motion();
   // RESET: drops the queued motions and messages; the robot stands at its last command position.
   RrsStatus reset();
   // TERMINATE: the session takes no further calls (wrong state) and releases its dynamics.
@@ -131,6 +138,8 @@ class Session {
   void collect_messages();
   RrsStatus advance(const IpoSample& target, StepOutput& out);
   bool busy() const { return interpolator_ && interpolator_->busy(); }
+  double stop_ramp() const;
+  void restart_at(const VecX& q);  // a fresh interpolator and player at rest on q, the clock running on
   void rebuild_loop(const RobotState& state);
   std::string make_world();  // dynamics_ for options_.dynamics and model_, with payload and wrench; "" = ok
   RobotModelPtr model_;
@@ -139,6 +148,10 @@ class Session {
   std::vector<CascadeGains> gains_;
   std::unique_ptr<Dynamics> dynamics_;
   std::unique_ptr<Interpolator> interpolator_;
+  std::unique_ptr<PathPlayer> player_;  // plays interpolator_'s samples at the run-time rate
+  bool cancel_when_stopped_ = false;
+  double clock_base_ = 0;  // real time [s] = clock_base_ + cycles_·ipo_cycle
+  long cycles_ = 0;
   std::unique_ptr<ClosedLoop> loop_;
   IpoSample last_;    // the previous IPO sample (start of the fine interpolation)
   MotionSpec modal_;  // what SET_NEXT_TARGET(id, target) builds on

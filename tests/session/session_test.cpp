@@ -393,5 +393,85 @@ TEST_F(SessionTest, DynamicsAndWorkFramesChangeBetweenMotions) {
   EXPECT_EQ(s->select_work_frames(sheared, m->tool), RrsStatus::InvalidArgument);
 }
 
+TEST_F(SessionTest, StopContinueAndCancelKeepThePath) {
+  auto s = open("none");
+  ASSERT_TRUE(s);
+  ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
+  const Iso3 end = shifted(Vec3(0, 0.2, 0));
+  auto on_line = [&](const StepOutput& o) {
+    const Vec3 r = o.X_cmd.translation() - X0.translation();
+    return (r - Vec3::UnitY() * r.y()).norm();
+  };
+  ASSERT_EQ(s->set_next_target(lin(end)), RrsStatus::Ok);
+  std::vector<StepOutput> outs;
+  StepOutput out;
+  for (int k = 0; k < 30; ++k) ASSERT_EQ(s->get_next_step(out), RrsStatus::Ok), outs.push_back(out);
+  ASSERT_EQ(s->stop_motion(), RrsStatus::Ok);
+  for (int k = 0; k < 60; ++k) ASSERT_EQ(s->get_next_step(out), RrsStatus::Ok), outs.push_back(out);
+  const double stopped_at = out.X_cmd.translation().y();
+  ASSERT_EQ(s->get_next_step(out), RrsStatus::Ok);
+  EXPECT_EQ(out.X_cmd.translation().y(), stopped_at);        // at rest …
+  EXPECT_LT(stopped_at - X0.translation().y(), 0.2 - 0.01);  // … before the end of the line
+  ASSERT_EQ(s->continue_motion(), RrsStatus::Ok);
+  RrsStatus st;
+  while ((st = s->get_next_step(out)) == RrsStatus::Ok) outs.push_back(out);
+  outs.push_back(out);
+  EXPECT_EQ(st, RrsStatus::FinalStep);
+  EXPECT_LT((out.X_cmd.translation() - end.translation()).norm(), 1e-9);
+  // On the line throughout, never backwards, and within the joint limits at every step.
+  double y = -1e9;
+  for (size_t k = 1; k < outs.size(); ++k) {
+    EXPECT_LT(on_line(outs[k]), 1e-9) << k;
+    EXPECT_GE(outs[k].X_cmd.translation().y(), y - 1e-12) << k;
+    y = outs[k].X_cmd.translation().y();
+    for (int i = 0; i < 6; ++i) {
+      const double v = (outs[k].q_cmd[i] - outs[k - 1].q_cmd[i]) / 0.012;
+      EXPECT_LE(std::fabs(v), m->limits[i].qd_max * 1.001) << k;
+    }
+  }
+  // CANCEL: stops on the path and forgets the rest; a new target starts from there.
+  ASSERT_EQ(s->set_next_target(lin(shifted(Vec3(0, 0, 0)))), RrsStatus::Ok);
+  for (int k = 0; k < 20; ++k) ASSERT_EQ(s->get_next_step(out), RrsStatus::Ok);
+  ASSERT_EQ(s->cancel_motion(), RrsStatus::Ok);
+  while ((st = s->get_next_step(out)) == RrsStatus::Ok) {
+  }
+  EXPECT_EQ(st, RrsStatus::FinalStep);
+  const double cancelled_at = out.X_cmd.translation().y();
+  EXPECT_GT(cancelled_at, X0.translation().y() + 0.01);  // it did not finish the way back
+  EXPECT_LT(on_line(out), 1e-9);
+  ASSERT_EQ(s->get_next_step(out), RrsStatus::FinalStep);
+  EXPECT_EQ(out.X_cmd.translation().y(), cancelled_at);
+  ASSERT_EQ(s->set_next_target(lin(shifted(Vec3(0, 0.05, 0)))), RrsStatus::Ok);
+  while ((st = s->get_next_step(out)) == RrsStatus::Ok) {
+  }
+  EXPECT_LT((out.X_cmd.translation() - shifted(Vec3(0, 0.05, 0)).translation()).norm(), 1e-9);
+}
+
+TEST_F(SessionTest, TheSimulatedArmStopsOnThePathAndGoesOn) {
+  auto s = open("ode", true);
+  ASSERT_TRUE(s);
+  ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
+  const Iso3 end = shifted(Vec3(0, 0.2, 0));
+  ASSERT_EQ(s->set_next_target(lin(end)), RrsStatus::Ok);
+  StepOutput out;
+  for (int k = 0; k < 30; ++k) ASSERT_EQ(s->get_next_step(out), RrsStatus::Ok);
+  ASSERT_EQ(s->stop_motion(), RrsStatus::Ok);
+  double off_path = 0;
+  for (int k = 0; k < 80; ++k) {
+    ASSERT_EQ(s->get_next_step(out), RrsStatus::Ok);
+    const Vec3 r = out.X_act.translation() - X0.translation();
+    off_path = std::max(off_path, (r - Vec3::UnitY() * r.y()).norm());
+  }
+  EXPECT_LT(out.qd_act.cwiseAbs().maxCoeff(), 1e-3);  // standing
+  EXPECT_LT(off_path, 2e-3);                          // [m] the simulated TCP stayed near the line
+  ASSERT_EQ(s->continue_motion(), RrsStatus::Ok);
+  RrsStatus st;
+  while ((st = s->get_next_step(out)) == RrsStatus::Ok) {
+  }
+  ASSERT_EQ(st, RrsStatus::FinalStep);
+  for (int k = 0; k < 50; ++k) s->get_next_step(out);
+  EXPECT_LT((out.X_act.translation() - end.translation()).norm(), 1e-3);
+}
+
 }  // namespace
 }  // namespace rds
