@@ -473,5 +473,33 @@ TEST_F(SessionTest, TheSimulatedArmStopsOnThePathAndGoesOn) {
   EXPECT_LT((out.X_act.translation() - end.translation()).norm(), 1e-3);
 }
 
+TEST_F(SessionTest, APayloadIncreasesTheOvershootAtTheEndOfACirc) {
+  // The paper's section 8: the heavier the load, the further the arm runs past the end of a circle (ramp
+  // planner, velocity feed-forward). Within the Puma's rated 2.5 kg; at twice that its drives saturate and it
+  // lags instead (measured: 1.23 / 1.33 / 1.52 mm for 0 / 1 / 2.5 kg, −0.01 mm for 5 kg).
+  const Iso3 end = shifted(Vec3(-0.12, 0.12, 0));
+  Iso3 via = Iso3::Identity();  // a quarter circle about X0 + (−0.12, 0, 0), arriving at `end` along −x
+  via.translation() = X0.translation() + Vec3(-0.12 + 0.12 * std::sqrt(0.5), 0.12 * std::sqrt(0.5), 0);
+  std::vector<double> past;
+  for (const double kg : {0.0, 1.0, 2.5}) {
+    auto s = open("ode", true);
+    ASSERT_TRUE(s);
+    Payload p;
+    p.mass = kg;
+    p.com = m->tool.translation();
+    ASSERT_EQ(s->set_payload(p), RrsStatus::Ok);
+    ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
+    MotionSpec arc = circ(via.translation(), end);
+    arc.speeds.planner = ProfileKind::Ramp;
+    arc.speeds.vel_cp = 0.5;
+    arc.speeds.acc_cp = 5;
+    ASSERT_EQ(s->set_next_target(arc), RrsStatus::Ok);
+    past.push_back(overshoot(*s, end.translation(), -Vec3::UnitX()));
+  }
+  EXPECT_GT(past[0], 0.5e-3);   // a real overshoot already without load …
+  EXPECT_GT(past[1], past[0]);  // … growing with the load
+  EXPECT_GT(past[2], past[1]);
+}
+
 }  // namespace
 }  // namespace rds
