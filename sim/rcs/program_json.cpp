@@ -57,7 +57,7 @@ Target read_via(const JsonNode& v, const RobotModel& model) {
 }
 
 // Reads the speed keys present in `n` over `s` (defaults, then per-motion overrides).
-void read_speeds(const JsonNode& n, MotionSpeeds& s) {
+void read_speeds(const JsonNode& n, MotionSpeeds& s, int nq) {
   if (auto p = n.find("planner")) {
     const std::string k = p->string();
     if (k != "smooth" && k != "ramp") p->fail("must be \"smooth\" or \"ramp\"");
@@ -66,8 +66,19 @@ void read_speeds(const JsonNode& n, MotionSpeeds& s) {
   auto number = [&](const char* key, double& out, double scale) {
     if (auto v = n.find(key)) out = v->number() * scale;
   };
-  number("vel_axis_pct", s.vel_axis, 0.01);
-  number("acc_axis_pct", s.acc_axis, 0.01);
+  auto per_axis = [&](const char* key, double& all, VecX& each) {  // one percentage, or one per axis
+    const auto v = n.find(key);
+    if (!v) return;
+    if (v->raw().is_array()) {
+      const std::vector<double> pct = v->numbers(nq);
+      each = Eigen::Map<const VecX>(pct.data(), nq) * 0.01;
+    } else {
+      all = v->number() * 0.01;
+      each.resize(0);
+    }
+  };
+  per_axis("vel_axis_pct", s.vel_axis, s.vel_axis_each);
+  per_axis("acc_axis_pct", s.acc_axis, s.acc_axis_each);
   number("vel_cp", s.vel_cp, 1);
   number("acc_cp", s.acc_cp, 1);
   number("jerk_cp", s.jerk_cp, 1);
@@ -119,7 +130,7 @@ MotionSpec read_motion(const JsonNode& m, const RobotModel& model, const MotionS
     spec.target = read_target(m, model, spec.type == MotionType::Ptp);
     if (spec.type == MotionType::Circ) spec.via = read_via(m.at("via"), model);
     if (auto a = m.find("approx")) spec.approx = read_approx(*a);
-    read_speeds(m, spec.speeds);
+    read_speeds(m, spec.speeds, model.nq);
   } else {
     m.at("type").fail("must be \"PTP\", \"LIN\", \"CIRC\" or \"WAIT\" (got \"" + type + "\")");
   }
@@ -158,7 +169,7 @@ Program read_program(const JsonNode& root, const RobotModel& model) {
   MotionSpeeds defaults;
   if (auto d = root.find("defaults")) {
     d->only_keys({RDS_SPEED_KEYS});
-    read_speeds(*d, defaults);
+    read_speeds(*d, defaults, model.nq);
     if (auto bad = validate_speeds(defaults, MotionType::Ptp)) fail_at(*d, *bad);
     if (auto bad = validate_speeds(defaults, MotionType::Lin)) fail_at(*d, *bad);
   }

@@ -7,8 +7,9 @@ PtpMotion::PtpMotion(const RobotModel& model, const VecX& q_start, const VecX& q
     : q_start_(q_start) {
   for (int k = 0; k < model.nq; ++k) {
     const JointLimits& l = model.limits[k];
-    const ProfileLimits lim{l.qd_max * o.velocity, l.qdd_max * o.acceleration,
-                            l.qddd_max * o.acceleration * o.jerk};
+    const double fv = o.velocity_each.size() ? o.velocity_each[k] : o.velocity;
+    const double fa = o.acceleration_each.size() ? o.acceleration_each[k] : o.acceleration;
+    const ProfileLimits lim{l.qd_max * fv, l.qdd_max * fa, l.qddd_max * fa * o.jerk};
     axes_.push_back(Profile::rest_to_rest(kind, q_target[k] - q_start[k], lim));
     if (axes_.back().duration() > duration_) {
       duration_ = axes_.back().duration();

@@ -13,6 +13,8 @@ struct PtpOverrides {
   double velocity = 1.0;      // fraction of each axis's velocity limit, (0, 1]
   double acceleration = 1.0;  // fraction of its acceleration limit (and of its jerk limit), (0, 1]
   double jerk = 1.0;  // further fraction of the jerk limit (½ for a motion that takes part in a fly-by)
+  VecX velocity_each,
+      acceleration_each;  // per axis (nq values), instead of velocity / acceleration when given
 };
 
 struct JointCommand {

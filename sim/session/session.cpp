@@ -381,10 +381,30 @@ RrsStatus Session::set_cartesian_orientation_speed(double w) {
                       modal_.speeds.vel_ori);
 }
 RrsStatus Session::set_joint_speed_fraction(double f) {
+  modal_.speeds.vel_axis_each.resize(0);  // one value for all axes again
   return set_positive("SET_JOINT_SPEEDS", f, 1.0, "of the limit", modal_.speeds.vel_axis);
 }
 RrsStatus Session::set_joint_acceleration_fraction(double f) {
+  modal_.speeds.acc_axis_each.resize(0);
   return set_positive("SET_JOINT_ACCELERATIONS", f, 1.0, "of the limit", modal_.speeds.acc_axis);
+}
+
+RrsStatus Session::set_joint_fractions(const char* service, const VecX& f, bool velocity) {
+  MotionSpec probe = modal_;  // checked as a program's per-axis vel_axis_pct / acc_axis_pct
+  probe.type = MotionType::Ptp;
+  probe.target.q = model_->home;
+  (velocity ? probe.speeds.vel_axis_each : probe.speeds.acc_axis_each) = f;
+  if (auto bad = validate_motion(*model_, probe))
+    return fail(RrsStatus::InvalidArgument, std::string(service) + ": " + bad->text());
+  modal_.speeds = probe.speeds;
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::set_joint_speeds(const VecX& f) {
+  return set_joint_fractions("SET_JOINT_SPEEDS", f, true);
+}
+RrsStatus Session::set_joint_accelerations(const VecX& f) {
+  return set_joint_fractions("SET_JOINT_ACCELERATIONS", f, false);
 }
 
 RrsStatus Session::set_override_speed(double f) {

@@ -71,10 +71,12 @@ class Session {
   RrsStatus set_cartesian_orientation_speed(double rad_per_s);     // SET_CARTESIAN_ORIENTATION_SPEED
   RrsStatus set_joint_speed_fraction(double fraction);             // PTP: of every axis's limit, (0, 1]
   RrsStatus set_joint_acceleration_fraction(double fraction);
-  RrsStatus set_override_speed(double fraction);           // SET_OVERRIDE_SPEED, for motions planned next
-  RrsStatus select_flyby_mode(bool on);                    // SELECT_FLYBY_MODE
-  RrsStatus set_flyby_criterion(const Approx& criterion);  // SELECT_FLYBY_CRITERIA + its parameter
-  RrsStatus cancel_flyby_criteria();                       // CANCEL_FLYBY_CRITERIA
+  RrsStatus set_joint_speeds(const VecX& fractions);         // SET_JOINT_SPEEDS: one per axis, (0, 1]
+  RrsStatus set_joint_accelerations(const VecX& fractions);  // SET_JOINT_ACCELERATIONS
+  RrsStatus set_override_speed(double fraction);             // SET_OVERRIDE_SPEED, for motions planned next
+  RrsStatus select_flyby_mode(bool on);                      // SELECT_FLYBY_MODE
+  RrsStatus set_flyby_criterion(const Approx& criterion);    // SELECT_FLYBY_CRITERIA + its parameter
+  RrsStatus cancel_flyby_criteria();                         // CANCEL_FLYBY_CRITERIA
   RrsStatus set_next_target(int target_id, const Target& target);  // SET_NEXT_TARGET
   int current_target_id() const { return last_.motion; }           // GET_CURRENT_TARGETID
 
@@ -135,6 +137,7 @@ class Session {
   Session(RobotModelPtr model, const SessionOptions& options, std::vector<CascadeGains> gains);
   RrsStatus fail(RrsStatus s, const std::string& text);
   RrsStatus set_positive(const char* service, double x, double hi, const char* unit, double& field);
+  RrsStatus set_joint_fractions(const char* service, const VecX& fractions, bool velocity);
   void collect_messages();
   RrsStatus advance(const IpoSample& target, StepOutput& out);
   bool busy() const { return interpolator_ && interpolator_->busy(); }

@@ -52,6 +52,7 @@ TEST_F(ProgramJson, ReadsEveryFieldInSiUnits) {
   const MotionSpec &ptp = p->motions[0], &lin = p->motions[1], &circ = p->motions[2];
   EXPECT_EQ(ptp.type, MotionType::Ptp);
   EXPECT_DOUBLE_EQ(ptp.speeds.vel_axis, 0.4);
+  EXPECT_EQ(ptp.speeds.vel_axis_each.size(), 0);
   EXPECT_DOUBLE_EQ(*ptp.approx.ptp_fraction, 0.8);
   EXPECT_EQ(ptp.speeds.planner, ProfileKind::Ramp);    // from the defaults
   EXPECT_EQ(lin.speeds.planner, ProfileKind::Smooth);  // the motion's own
@@ -116,6 +117,11 @@ TEST_F(ProgramJson, BadProgramsNameTheirPointer) {
   j = program();
   j["motions"] = nlohmann::json::array();
   expect_error(j, "/motions: a program needs at least one motion");
+  j = program();
+  j["motions"][0]["vel_axis_pct"] = {100, 50, 100, 100, 120, 100};
+  expect_error(j, "/motions/0/vel_axis_pct/4: must be in (0, 100] % (got 120)");
+  j["motions"][0]["vel_axis_pct"] = {100, 50};
+  expect_error(j, "/motions/0/vel_axis_pct: expected 6 numbers, got 2");
   j = program();
   j["motions"][4]["s"] = -1;
   expect_error(j, "/motions/4/s: must be in [0, 3600] s (got -1)");

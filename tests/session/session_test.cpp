@@ -501,5 +501,33 @@ TEST_F(SessionTest, APayloadIncreasesTheOvershootAtTheEndOfACirc) {
   EXPECT_GT(past[2], past[1]);
 }
 
+TEST_F(SessionTest, PerAxisJointSpeedsAndAccelerations) {
+  // A1 at 20 % of its speed, the others at 100 %: the PTP lasts what A1 alone needs at 20 % (if it leads).
+  auto s = open("none");
+  ASSERT_TRUE(s);
+  ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
+  const VecX target = deg({-60, 45, -130, 20, 35, -10});  // A1 moves most
+  VecX f = VecX::Ones(6);
+  f[0] = 0.2;
+  ASSERT_EQ(s->set_joint_speeds(f), RrsStatus::Ok);
+  ASSERT_EQ(s->set_next_target(1, Target{target, std::nullopt, std::nullopt, std::nullopt}), RrsStatus::Ok);
+  const std::vector<StepOutput> outs = run(*s);
+  const JointLimits& l = m->limits[0];
+  const double t1 =
+      Profile::rest_to_rest(ProfileKind::Smooth, target[0] - q0[0], {0.2 * l.qd_max, l.qdd_max, l.qddd_max})
+          .duration();
+  EXPECT_EQ(static_cast<int>(outs.size()), static_cast<int>(std::ceil(t1 / 0.012 - 1e-9)));
+  double v1 = 0;
+  for (size_t k = 1; k < outs.size(); ++k)
+    v1 = std::max(v1, std::fabs(outs[k].q_cmd[0] - outs[k - 1].q_cmd[0]) / 0.012);
+  EXPECT_LE(v1, 0.2 * l.qd_max * 1.0001);
+  EXPECT_EQ(s->set_joint_speeds(VecX::Ones(3)), RrsStatus::InvalidArgument);
+  f[2] = 1.5;
+  EXPECT_EQ(s->set_joint_accelerations(f), RrsStatus::InvalidArgument);
+  EXPECT_NE(s->get_message()->text.find("needs one value or 6"), std::string::npos);
+  EXPECT_EQ(s->get_message()->text,
+            "SET_JOINT_ACCELERATIONS: acc_axis_pct/2: must be in (0, 100] % (got 150)");
+}
+
 }  // namespace
 }  // namespace rds
