@@ -95,6 +95,20 @@ nlohmann::json to_json(const Eigen::MatrixXd& m) {
   return j;
 }
 
+nlohmann::json axis_names(const RobotModel& m, uint64_t mask) {
+  nlohmann::json names = nlohmann::json::array();
+  for (int i = 0; i < m.nq; ++i)
+    if ((mask >> i) & 1) names.push_back(m.joint_names[i]);
+  return names;
+}
+
+nlohmann::json message_json(const RcsMessage& msg) {
+  return {{"severity", severity_name(msg.severity)},
+          {"code", static_cast<int>(msg.code)},
+          {"motion", msg.motion},
+          {"text", msg.text}};
+}
+
 nlohmann::json pose_json(const Iso3& X) {
   return {{"T", to_json(Eigen::MatrixXd(X.matrix()))},
           {"position", to_json(VecX(X.translation()))},

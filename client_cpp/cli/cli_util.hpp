@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/model/robot_model.hpp"
+#include "sim/rcs/messages.hpp"
 
 namespace rds::cli {
 
@@ -31,6 +32,11 @@ VecX joint_vector(const RobotModel& model, const std::string& q_text, const std:
 
 // Warnings for joint values outside the model's position limits (the math is still done).
 nlohmann::json limit_warnings(const RobotModel& model, const VecX& q);
+
+// Bit mask (bit i = axis i) → the axes' names.
+nlohmann::json axis_names(const RobotModel& model, uint64_t mask);
+// {"severity", "code", "motion", "text"} of an interpolator / session message.
+nlohmann::json message_json(const RcsMessage& message);
 
 nlohmann::json to_json(const VecX& v);
 nlohmann::json to_json(const Eigen::MatrixXd& m);  // row-major nested arrays

@@ -41,17 +41,12 @@ void write_csv(const std::string& path, const RobotModel& m, const std::vector<I
 
 nlohmann::json limit_json(const RobotModel& m, const std::vector<IpoSample>& samples, double ipo,
                           bool smooth) {
+  const LimitUse u = limit_use(m, samples, ipo, smooth);
   nlohmann::json axes = nlohmann::json::array();
   for (int i = 0; i < m.nq; ++i) {
-    double v = 0, a = 0, j = 0;
-    for (size_t k = 0; k < samples.size(); ++k) {
-      v = std::max(v, std::fabs(samples[k].qd[i]) / m.limits[i].qd_max);
-      a = std::max(a, std::fabs(samples[k].qdd[i]) / m.limits[i].qdd_max);
-      if (smooth && k > 0)
-        j = std::max(j, std::fabs(samples[k].qdd[i] - samples[k - 1].qdd[i]) / ipo / m.limits[i].qddd_max);
-    }
-    nlohmann::json axis = {{"axis", m.joint_names[i]}, {"velocity", v}, {"acceleration", a}};
-    if (smooth) axis["jerk"] = j;
+    nlohmann::json axis = {
+        {"axis", m.joint_names[i]}, {"velocity", u.v_axis[i]}, {"acceleration", u.a_axis[i]}};
+    if (smooth) axis["jerk"] = u.j_axis[i];
     axes.push_back(axis);
   }
   return axes;
@@ -117,18 +112,13 @@ void run_plan(const Args& a) {
   if (a.strict) program.settings.strict = true;
   const PlanResult r = plan_program(m, program);
   nlohmann::json motions = nlohmann::json::array(), messages = nlohmann::json::array();
-  static const char* const types[] = {"PTP", "LIN", "CIRC", "WAIT"};
   for (const MotionTiming& t : r.timing)
     motions.push_back({{"index", t.index},
-                       {"type", types[static_cast<int>(program.motions[t.index - 1].type)]},
+                       {"type", motion_type_name(program.motions[t.index - 1].type)},
                        {"start_s", t.start_s},
                        {"end_s", t.end_s},
                        {"flyby", t.flyby}});
-  for (const RcsMessage& msg : r.messages)
-    messages.push_back({{"severity", severity_name(msg.severity)},
-                        {"code", static_cast<int>(msg.code)},
-                        {"motion", msg.motion},
-                        {"text", msg.text}});
+  for (const RcsMessage& msg : r.messages) messages.push_back(message_json(msg));
   bool smooth = true;
   for (const MotionSpec& s : program.motions) smooth &= s.speeds.planner == ProfileKind::Smooth;
   nlohmann::json out = {{"ok", r.ok},

@@ -50,13 +50,6 @@ void csv_row(std::ostream& csv, const StepOutput& o) {
       << rrs_status_name(o.status) << "\n";
 }
 
-nlohmann::json axis_names(const RobotModel& m, uint64_t mask) {
-  nlohmann::json names = nlohmann::json::array();
-  for (int i = 0; i < m.nq; ++i)
-    if ((mask >> i) & 1) names.push_back(m.joint_names[i]);
-  return names;
-}
-
 // One run of the program with `planner` ("": the program's own); the summary, `ok` false when it stopped.
 nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args& a,
                              const std::string& planner, const std::string& csv_path, bool& ok) {
@@ -119,11 +112,7 @@ nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args
     if (done) ++settled;  // then watch the robot settle on the last target
   }
   nlohmann::json messages = nlohmann::json::array();
-  while (auto msg = s.get_message())
-    messages.push_back({{"severity", severity_name(msg->severity)},
-                        {"code", static_cast<int>(msg->code)},
-                        {"motion", msg->motion},
-                        {"text", msg->text}});
+  while (auto msg = s.get_message()) messages.push_back(message_json(*msg));
   return {{"ok", ok},
           {"dynamics", a.dynamics},
           {"cycle_time_s", sum.cycle_time},

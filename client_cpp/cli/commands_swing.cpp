@@ -19,14 +19,6 @@ struct Args {
   bool no_friction = false, no_armature = false;
 };
 
-// Bit mask → list of joint names.
-nlohmann::json axes(const RobotModel& m, uint64_t mask) {
-  nlohmann::json names = nlohmann::json::array();
-  for (int i = 0; i < m.nq; ++i)
-    if ((mask >> i) & 1) names.push_back(m.joint_names[i]);
-  return names;
-}
-
 void write_csv_header(std::ofstream& csv, const RobotModel& m) {
   csv << "t";
   for (int i = 1; i <= m.nq; ++i) csv << ",q" << i;
@@ -108,8 +100,8 @@ void run_swing(const Args& a) {
         {"balance_residual_J", e1 - e0 - work},
         {"max_abs_residual_J", worst_residual},
         {"max_residual_over_peak_kinetic", peak_kinetic > 0 ? worst_residual / peak_kinetic : 0.0}}},
-      {"axes_at_limit", axes(*m, limits)},
-      {"torque_saturated_axes", axes(*m, saturated)}};
+      {"axes_at_limit", axis_names(*m, limits)},
+      {"torque_saturated_axes", axis_names(*m, saturated)}};
   if (a.backend == "ode") out["ode_step_s"] = a.ode_step;
   if (a.backend == "reference" && limits)
     out["note"] = "the reference backend reports joints beyond their limits but has no end stops";

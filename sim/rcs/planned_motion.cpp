@@ -220,19 +220,21 @@ double LimitUse::stretch() const {
 LimitUse limit_use(const RobotModel& model, const std::vector<IpoSample>& samples, double ipo_cycle,
                    bool with_jerk, size_t first, size_t last) {
   LimitUse u;
+  u.v_axis = u.a_axis = u.j_axis = VecX::Zero(model.nq);
   last = std::min(last, samples.size() - 1);
   for (size_t k = first; k <= last; ++k) {
     for (int i = 0; i < model.nq; ++i) {
       const JointLimits& l = model.limits[i];
-      const double v = std::fabs(samples[k].qd[i]) / l.qd_max, a = std::fabs(samples[k].qdd[i]) / l.qdd_max;
-      if (v > u.v) u.v = v, u.axis_v = i;
-      if (a > u.a) u.a = a, u.axis_a = i;
-      if (with_jerk && k > first) {
-        const double j = std::fabs(samples[k].qdd[i] - samples[k - 1].qdd[i]) / ipo_cycle / l.qddd_max;
-        if (j > u.j) u.j = j, u.axis_j = i;
-      }
+      u.v_axis[i] = std::max(u.v_axis[i], std::fabs(samples[k].qd[i]) / l.qd_max);
+      u.a_axis[i] = std::max(u.a_axis[i], std::fabs(samples[k].qdd[i]) / l.qdd_max);
+      if (with_jerk && k > first)
+        u.j_axis[i] = std::max(u.j_axis[i],
+                               std::fabs(samples[k].qdd[i] - samples[k - 1].qdd[i]) / ipo_cycle / l.qddd_max);
     }
   }
+  Eigen::Index iv, ia, ij;
+  u.v = u.v_axis.maxCoeff(&iv), u.a = u.a_axis.maxCoeff(&ia), u.j = u.j_axis.maxCoeff(&ij);
+  u.axis_v = static_cast<int>(iv), u.axis_a = static_cast<int>(ia), u.axis_j = static_cast<int>(ij);
   return u;
 }
 
@@ -262,25 +264,23 @@ std::optional<PlannedMotion> PlannedMotion::plan(const RobotModel& model, const 
   return m;
 }
 
-double PlannedMotion::axis_fraction_left(int k) const {
+double PlannedMotion::axis_fraction(int k, bool left) const {
   double f = 0;
   const VecX &q0 = samples_.front().q, &q1 = samples_.back().q, &q = samples_[k].q;
-  for (Eigen::Index i = 0; i < q.size(); ++i)
-    if (std::fabs(q1[i] - q0[i]) > 1e-12) f = std::max(f, std::fabs(q1[i] - q[i]) / std::fabs(q1[i] - q0[i]));
+  for (Eigen::Index i = 0; i < q.size(); ++i) {
+    const double d = std::fabs(q1[i] - q0[i]);
+    if (d > 1e-12) f = std::max(f, std::fabs(left ? q1[i] - q[i] : q[i] - q0[i]) / d);
+  }
   return f;
 }
 
-double PlannedMotion::axis_fraction_done(int k) const {
-  double f = 0;
-  const VecX &q0 = samples_.front().q, &q1 = samples_.back().q, &q = samples_[k].q;
-  for (Eigen::Index i = 0; i < q.size(); ++i)
-    if (std::fabs(q1[i] - q0[i]) > 1e-12) f = std::max(f, std::fabs(q[i] - q0[i]) / std::fabs(q1[i] - q0[i]));
-  return f;
+const char* motion_type_name(MotionType type) {
+  static const char* const names[] = {"PTP", "LIN", "CIRC", "WAIT"};
+  return names[static_cast<int>(type)];
 }
 
 std::string motion_name(const MotionSpec& spec, int index) {
-  static const char* const names[] = {"PTP", "LIN", "CIRC", "WAIT"};
-  return "motion " + std::to_string(index) + " (" + names[static_cast<int>(spec.type)] + ")";
+  return "motion " + std::to_string(index) + " (" + motion_type_name(spec.type) + ")";
 }
 
 }  // namespace rds

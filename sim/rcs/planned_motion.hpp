@@ -18,7 +18,8 @@ namespace rds {
 // How much of each joint limit a sampled trajectory uses (1 = at the limit), and by which axis. Velocity and
 // acceleration at the samples; jerk as the difference of sampled accelerations over one cycle (smooth only).
 struct LimitUse {
-  double v = 0, a = 0, j = 0;
+  VecX v_axis, a_axis, j_axis;  // per axis (nq)
+  double v = 0, a = 0, j = 0;   // the largest of each, and its axis
   int axis_v = 0, axis_a = 0, axis_j = 0;
   // The uniform time stretch that brings every ratio to ≤ 1: max(v, √a, ∛j).
   double stretch() const;
@@ -45,16 +46,19 @@ class PlannedMotion {
   const Iso3& X_end() const { return samples_.back().X_WT; }
   const std::optional<CartesianMotion>& cartesian() const { return cart_; }
   // Joint-space progress at sample k: the largest fraction of its distance any axis has left / done.
-  double axis_fraction_left(int k) const;
-  double axis_fraction_done(int k) const;
+  double axis_fraction_left(int k) const { return axis_fraction(k, true); }
+  double axis_fraction_done(int k) const { return axis_fraction(k, false); }
 
  private:
   MotionSpec spec_;
   int index_ = 0;
   std::vector<IpoSample> samples_;
   std::optional<CartesianMotion> cart_;
+  double axis_fraction(int k, bool left) const;
 };
 
+// "PTP", "LIN", "CIRC", "WAIT".
+const char* motion_type_name(MotionType type);
 // "motion 3 (LIN)" — how messages name a motion.
 std::string motion_name(const MotionSpec& spec, int index);
 

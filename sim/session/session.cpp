@@ -570,10 +570,10 @@ RrsStatus Session::advance(const IpoSample& target, StepOutput& out) {
   out.torque_saturated = out.at_limit = 0;
   if (!loop_) return RrsStatus::Ok;
   const double dt = options_.planner.ipo_cycle / substeps_;
-  JointCommand cmd{VecX(model_->nq), VecX(model_->nq), VecX(model_->nq)};
+  if (fine_.q.size() != model_->nq) fine_ = {VecX(model_->nq), VecX(model_->nq), VecX(model_->nq)};
   for (int k = 1; k <= substeps_; ++k) {  // the position loop runs on the fine interpolator's set-points
-    fine_interpolate(last_, target, last_.t + k * dt, cmd);
-    if (loop_->step(cmd.q, cmd.qd, dt) != Status::Ok) {
+    fine_interpolate(last_, target, last_.t + k * dt, fine_);
+    if (loop_->step(fine_.q, fine_.qd, dt) != Status::Ok) {
       diverged_ = true;
       messages_.push_back({Severity::Error, RcsCode::InvalidRequest,
                            "GET_NEXT_STEP: " + loop_->error_message(), target.motion});

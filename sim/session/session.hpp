@@ -13,6 +13,7 @@
 #include "sim/control/closed_loop.hpp"
 #include "sim/dynamics/dynamics.hpp"
 #include "sim/rcs/interpolator.hpp"
+#include "sim/rcs/ptp.hpp"
 #include "sim/session/path_player.hpp"
 
 namespace rds {
@@ -156,8 +157,9 @@ class Session {
   double clock_base_ = 0;  // real time [s] = clock_base_ + cycles_·ipo_cycle
   long cycles_ = 0;
   std::unique_ptr<ClosedLoop> loop_;
-  IpoSample last_;    // the previous IPO sample (start of the fine interpolation)
-  MotionSpec modal_;  // what SET_NEXT_TARGET(id, target) builds on
+  IpoSample last_;     // the previous IPO sample (start of the fine interpolation)
+  JointCommand fine_;  // the position loop's set-point (a member: GET_NEXT_STEP allocates nothing for it)
+  MotionSpec modal_;   // what SET_NEXT_TARGET(id, target) builds on
   bool flyby_on_ = false;
   Approx criterion_;
   std::optional<Target> circ_via_;  // the first of a CIRC's two targets
