@@ -1,15 +1,24 @@
-// The virtual controller session (issue #6): one GET_NEXT_STEP of the Puma 560 (one 12 ms IPO cycle = 48
-// control + dynamics substeps of 0.25 ms, with the fine interpolation) on the ODE world and on the reference,
-// beside the bare dynamics step of the same model at the same substep in the same run. Targets: session step
-// ≤ 1.5× 48 bare steps; ≥ 100× real time with ODE. Reproduce with scripts/bench.sh.
+// The virtual controller session (issue #6): one GET_NEXT_STEP of the Puma 560 (one 12 ms IPO cycle = 12
+// control + dynamics substeps of 1 ms, the session's default, with the fine interpolation) on the ODE world
+// and on the reference, beside the bare dynamics step of the same model at the same substep in the same run;
+// and a whole 11.6 s program (models/programs/puma_corner.json three times: PTP, LIN corners, CIRC, fly-by,
+// WAIT) through the services, with the distribution of the GET_NEXT_STEP wall times. Targets: session step
+// ≤ 1.5× the bare steps; ≥ 100× real time with ODE. Reproduce with scripts/bench.sh.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
 #include "bench/robot_fixture.hpp"
 #include "sim/dynamics/backend.hpp"
+#include "sim/rcs/program_json.hpp"
 #include "sim/session/session.hpp"
 
 namespace rds::bench {
 namespace {
 
-constexpr double kIpo = 0.012, kSubstep = 2.5e-4;
+constexpr double kIpo = 0.012;
+const int kSubsteps = static_cast<int>(std::ceil(kIpo / SessionOptions{}.substep_max - 1e-9));
+const double kSubstep = kIpo / kSubsteps;
 
 RDS_BENCH_NOINLINE RrsStatus call_next_step(Session& s, StepOutput& out) {
   return s.get_next_step(out);
@@ -59,7 +68,9 @@ void session_benchmark(benchmark::State& state, const char* dynamics) {
 }
 
 void bare_benchmark(benchmark::State& state, RobotFixture& f, const char* backend) {
-  auto made = make_dynamics(backend, f.model);
+  OdeOptions ode;
+  ode.max_step = kSubstep;  // one dWorldStep per substep, as in the session
+  auto made = make_dynamics(backend, f.model, ode);
   if (!made) {
     state.SkipWithError(made.error().c_str());
     return;
@@ -81,8 +92,68 @@ void bare_benchmark(benchmark::State& state, RobotFixture& f, const char* backen
       benchmark::Counter(static_cast<double>(state.iterations()) * kSubstep, benchmark::Counter::kIsRate);
 }
 
+// The program three times over (it ends where it starts), as an OLP front-end runs it: targets on "need more
+// data" / "final step", GET_NEXT_STEP per IPO cycle. Everything is timed, planning included; the
+// distribution of single GET_NEXT_STEP calls goes into counters (µs).
+void program_benchmark(benchmark::State& state, const char* dynamics) {
+  const RobotModelPtr& model = environment().model;
+  auto program = load_program(std::string(RDS_SOURCE_DIR) + "/models/programs/puma_corner.json", *model);
+  if (!program || model->name.find("560") == std::string::npos) {
+    state.SkipWithError("the program is for the Puma 560 (run without --model)");
+    return;
+  }
+  std::vector<MotionSpec> motions;
+  for (int k = 0; k < 3; ++k) motions.insert(motions.end(), program->motions.begin(), program->motions.end());
+  SessionOptions o;
+  o.dynamics = dynamics;
+  o.planner = program->settings;
+  std::vector<double> step_us;
+  double simulated = 0;
+  int failed = 0;
+  for (auto _ : state) {
+    auto opened = Session::initialize(model, o);
+    Session& s = *opened.value();
+    s.set_initial_position(program->q_start);
+    size_t next = 0;
+    auto send = [&] {
+      if (next < motions.size()) return s.set_next_target(motions[next++]) == RrsStatus::Ok;
+      s.finish_program();
+      return false;
+    };
+    send();
+    StepOutput out;
+    for (bool more = true; more;) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const RrsStatus st = call_next_step(s, out);
+      step_us.push_back(
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+      if (static_cast<int>(st) < 0) {
+        ++failed;
+        break;
+      }
+      if (st == RrsStatus::NeedMoreData) send();
+      if (st == RrsStatus::FinalStep) more = send();
+    }
+    simulated += out.elapsed_s;
+  }
+  if (failed) state.SkipWithError("the program stopped");
+  std::sort(step_us.begin(), step_us.end());
+  auto at = [&](double f) { return step_us[static_cast<size_t>(f * (step_us.size() - 1))]; };
+  state.counters["simulated_s"] = simulated / static_cast<double>(state.iterations());
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["step_p50_us"] = at(0.5);
+  state.counters["step_p99_us"] = at(0.99);
+  state.counters["step_max_us"] = step_us.back();
+}
+
 }  // namespace
 
+BENCHMARK_DEFINE_F(RobotFixture, session_program_ode)(benchmark::State& state) {
+  program_benchmark(state, "ode");
+}
+BENCHMARK_DEFINE_F(RobotFixture, session_program_reference)(benchmark::State& state) {
+  program_benchmark(state, "reference");
+}
 BENCHMARK_DEFINE_F(RobotFixture, session_step_ode)(benchmark::State& state) {
   session_benchmark(state, "ode");
 }
@@ -96,6 +167,8 @@ BENCHMARK_DEFINE_F(RobotFixture, bare_reference_substep)(benchmark::State& state
   bare_benchmark(state, *this, "reference");
 }
 
+BENCHMARK_REGISTER_F(RobotFixture, session_program_ode)->Unit(benchmark::kMillisecond)->MinTime(5);
+BENCHMARK_REGISTER_F(RobotFixture, session_program_reference)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK_REGISTER_F(RobotFixture, session_step_ode)->Apply(configure);
 BENCHMARK_REGISTER_F(RobotFixture, session_step_reference)->Apply(configure);
 BENCHMARK_REGISTER_F(RobotFixture, bare_ode_substep)->Apply(configure);
@@ -108,9 +181,11 @@ int main(int argc, char** argv) {
   return rds::bench::run_benchmarks(
       argc, argv,
       {
-          Comparison{"GET_NEXT_STEP, ODE (12 ms = 48 substeps)", "session_step_ode", ""},
-          Comparison{"GET_NEXT_STEP, reference (12 ms = 48 substeps)", "session_step_reference", ""},
-          Comparison{"bare ODE step (0.25 ms)", "bare_ode_substep", ""},
-          Comparison{"bare reference step (0.25 ms)", "bare_reference_substep", ""},
+          Comparison{"11.6 s program, ODE", "session_program_ode", ""},
+          Comparison{"11.6 s program, reference", "session_program_reference", ""},
+          Comparison{"GET_NEXT_STEP, ODE (12 ms = 12 substeps)", "session_step_ode", ""},
+          Comparison{"GET_NEXT_STEP, reference (12 ms = 12 substeps)", "session_step_reference", ""},
+          Comparison{"bare ODE step (1 ms)", "bare_ode_substep", ""},
+          Comparison{"bare reference step (1 ms)", "bare_reference_substep", ""},
       });
 }

@@ -16,7 +16,7 @@ namespace {
 
 struct Args {
   std::string model, program, planner, dynamics = "ode", out;
-  double payload_kg = 0, settle_s = 0.5;
+  double payload_kg = 0, settle_s = 0.5, substep_s = 0;  // 0: the session's default
   bool feedforward = false;
 };
 
@@ -60,6 +60,7 @@ nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args
   options.dynamics = a.dynamics;
   options.planner = program.settings;
   options.velocity_feedforward = a.feedforward;
+  if (a.substep_s > 0) options.substep_max = a.substep_s;
   auto opened = Session::initialize(m, options);
   if (!opened) throw UsageError(opened.error());
   Session& s = *opened.value();
@@ -138,6 +139,7 @@ void run_simulate(const Args& a) {
   if (!loaded) throw UsageError(loaded.error());
   if (!(a.payload_kg >= 0) || a.payload_kg > 1e4) throw UsageError("--payload-kg: must be in [0, 1e4] kg");
   if (!(a.settle_s >= 0) || a.settle_s > 60) throw UsageError("--settle: must be in [0, 60] s");
+  if (!(a.substep_s >= 0) || a.substep_s > 0.1) throw UsageError("--substep: must be in (0, 0.1] s");
   bool ok = true;
   if (a.planner != "both") {
     print_json(simulate_once(m, *loaded, a, a.planner, a.out, ok));
@@ -180,6 +182,9 @@ void add_simulate_command(CLI::App& app) {
   sub->add_option("--payload-kg", a->payload_kg, "point mass at the TCP [kg] (default 0)");
   sub->add_option("--settle", a->settle_s,
                   "simulated time after the last target is commanded [s] (default 0.5)");
+  sub->add_option(
+      "--substep", a->substep_s,
+      "largest control + dynamics step [s] (default 0.001): each IPO cycle is split into equal substeps");
   sub->add_flag("--velocity-feedforward", a->feedforward,
                 "feed the command velocity into the position loop (off: the paper's P-PI cascade)");
   sub->add_option(

@@ -12,6 +12,14 @@
 #include "sim/rcs/validate_motion.hpp"
 
 namespace rds {
+namespace {
+
+// Equal substeps of at most `substep_max` per IPO cycle.
+int substeps_per_cycle(double ipo_cycle, double substep_max) {
+  return std::max(1, static_cast<int>(std::ceil(ipo_cycle / substep_max - 1e-9)));
+}
+
+}  // namespace
 
 const char* rrs_status_name(RrsStatus s) {
   switch (s) {
@@ -39,10 +47,9 @@ Expected<std::unique_ptr<Session>> Session::initialize(RobotModelPtr model, cons
     return Error{"INITIALIZE: dynamics must be \"ode\", \"reference\" or \"none\" (got \"" + o.dynamics +
                  "\")"};
   if (auto bad = validate_settings(o.planner)) return Error{"INITIALIZE: " + bad->text()};
-  const double n = o.planner.ipo_cycle / o.substep;
-  if (!(o.substep > 0) || n < 1 || std::fabs(n - std::round(n)) > 1e-9 * n)
-    return Error{"INITIALIZE: the IPO cycle (" + std::to_string(o.planner.ipo_cycle) +
-                 " s) must be a whole multiple of the substep (" + std::to_string(o.substep) + " s)"};
+  if (!(o.substep_max > 0) || o.substep_max > 0.1)
+    return Error{"INITIALIZE: substep_max must be in (0, 0.1] s (got " + format_text("%g", o.substep_max) +
+                 ")"};
   if (!(o.following_error_max >= 0) || !std::isfinite(o.following_error_max))
     return Error{"INITIALIZE: following_error_max must be ≥ 0 rad (0: from the machine data)"};
   std::vector<CascadeGains> gains;
@@ -52,7 +59,7 @@ Expected<std::unique_ptr<Session>> Session::initialize(RobotModelPtr model, cons
     gains = std::move(g).value();
   }
   std::unique_ptr<Session> s(new Session(std::move(model), o, std::move(gains)));
-  s->substeps_ = static_cast<int>(std::lround(n));
+  s->substeps_ = substeps_per_cycle(o.planner.ipo_cycle, o.substep_max);
   if (const std::string bad = s->make_world(); !bad.empty()) return Error{"INITIALIZE: " + bad};
   return s;
 }
@@ -66,7 +73,9 @@ std::string Session::make_world() {
     if (!g) return g.error();
     gains_ = std::move(g).value();
   }
-  auto d = make_dynamics(options_.dynamics, model_);
+  OdeOptions ode;
+  ode.max_step = options_.substep_max;  // ≥ the substep: one ODE step per control step
+  auto d = make_dynamics(options_.dynamics, model_, ode);
   if (!d) return d.error();
   dynamics_ = std::move(d).value();
   if (payload_.mass > 0 && dynamics_->set_payload(payload_) != Status::Ok) return dynamics_->error_message();
@@ -186,7 +195,7 @@ RrsStatus Session::get_rcs_data(const std::string& id, RcsParameter& out) {
   else if (id == "ipo_cycle_s")
     out.contents = num(options_.planner.ipo_cycle), out.writable = true;
   else if (id == "substep_s")
-    out.contents = num(options_.substep);
+    out.contents = num(options_.planner.ipo_cycle / substeps_);
   else if (id == "override_speed")
     out.contents = num(options_.planner.override_speed), out.writable = true;
   else {
@@ -497,15 +506,10 @@ RrsStatus Session::set_interpolation_time(double ipo) {
     return fail(RrsStatus::WrongState, "SET_INTERPOLATION_TIME: motions are queued; wait for the final step");
   PlannerSettings next = options_.planner;
   next.ipo_cycle = ipo;
-  const double n = ipo / options_.substep;
   if (auto bad = validate_settings(next))
     return fail(RrsStatus::InvalidArgument, "SET_INTERPOLATION_TIME: " + bad->text());
-  if (n < 1 || std::fabs(n - std::round(n)) > 1e-9 * n)
-    return fail(RrsStatus::InvalidArgument,
-                "SET_INTERPOLATION_TIME: must be a whole multiple of the substep (" +
-                    format_text("%g", options_.substep) + " s)");
   options_.planner = next;
-  substeps_ = static_cast<int>(std::lround(n));
+  substeps_ = substeps_per_cycle(ipo, options_.substep_max);
   if (interpolator_) restart_at(last_.q);
   return RrsStatus::Ok;
 }
@@ -571,8 +575,8 @@ RrsStatus Session::advance(const IpoSample& target, StepOutput& out) {
   if (!loop_) return RrsStatus::Ok;
   const double dt = options_.planner.ipo_cycle / substeps_;
   if (fine_.q.size() != model_->nq) fine_ = {VecX(model_->nq), VecX(model_->nq), VecX(model_->nq)};
-  for (int k = 1; k <= substeps_; ++k) {  // the position loop runs on the fine interpolator's set-points
-    fine_interpolate(last_, target, last_.t + k * dt, fine_);
+  for (int k = 0; k < substeps_; ++k) {  // the position loop runs on the fine interpolator's set-points
+    fine_interpolate(last_, target, last_.t + k * dt, fine_);  // sampled with q at the step start
     if (loop_->step(fine_.q, fine_.qd, dt) != Status::Ok) {
       diverged_ = true;
       messages_.push_back({Severity::Error, RcsCode::InvalidRequest,

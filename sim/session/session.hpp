@@ -33,10 +33,13 @@ const char* rrs_status_name(RrsStatus s);
 struct SessionOptions {
   std::string dynamics = "ode";  // "ode", "reference" or "none" (kinematic only: actual = command)
   PlannerSettings planner;       // IPO cycle, overrides, strict mode
-  double substep = 2.5e-4;       // [s] control + dynamics step; the IPO cycle must be a multiple of it
-                            // [rad], every axis; 0 = per axis 2·q̇_max/K_PP, twice the lag of the P position
-                            // loop at full speed (without
-  // velocity feed-forward the axis trails its command by q̇/K_PP).
+  // [s] largest control + dynamics step: each IPO cycle is split into ceil(ipo_cycle / substep_max) equal
+  // substeps; the position loop samples joints and fine command at each substep's start, and ODE steps once
+  // per substep. 1 ms keeps the simulated joints within 2e-4 rad (Puma 560) of a 0.1 ms run
+  // (docs/rrs-services.md, "Substep").
+  double substep_max = 1e-3;
+  // [rad], every axis; 0 = per axis 2·q̇_max/K_PP, twice the lag of the P position loop at full speed
+  // (without velocity feed-forward the axis trails its command by q̇/K_PP).
   double following_error_max = 0;
   bool velocity_feedforward = false;  // command velocity into the position loop's output (docs/control.md)
 };
@@ -91,8 +94,7 @@ class Session {
   RrsStatus forward_kinematic(const VecX& q, Iso3& X_WT, int& status, int& turn);
   // GET_INVERSE_KINEMATIC: joints for a TCP pose (optionally in a given Status/Turn), nearest to `seed`.
   RrsStatus inverse_kinematic(const Target& pose, const VecX& seed, VecX& q);
-  // SET_INTERPOLATION_TIME: the IPO cycle [s]; only while no motion is queued (a whole multiple of the
-  // substep).
+  // SET_INTERPOLATION_TIME: the IPO cycle [s]; only while no motion is queued.
   RrsStatus set_interpolation_time(double ipo_cycle);
   // GET_RCS_DATA / MODIFY_RCS_DATA: machine data and controller settings by parameter id, as text
   // ("ipo_cycle_s", "override_speed", "A2.K_PP", "A2.qd_max_rad_s", … — rcs_parameter_ids() lists them in

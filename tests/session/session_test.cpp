@@ -19,9 +19,11 @@ using test::deg;
 
 class SessionTest : public test::RcsTest {
  protected:
-  std::unique_ptr<Session> open(const std::string& dynamics, bool feedforward = false) {
+  std::unique_ptr<Session> open(const std::string& dynamics, bool feedforward = false,
+                                double substep_max = 0) {
     SessionOptions o;
     o.dynamics = dynamics;
+    if (substep_max > 0) o.substep_max = substep_max;
     o.velocity_feedforward = feedforward;
     auto s = Session::initialize(m, o);
     EXPECT_TRUE(s.ok()) << s.error();
@@ -86,9 +88,18 @@ TEST_F(SessionTest, WrongStateAndBadArgumentsAreErrorsThatLeaveTheSessionUsable)
   auto bad = Session::initialize(m, SessionOptions{"mujoco"});
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.error(), "INITIALIZE: dynamics must be \"ode\", \"reference\" or \"none\" (got \"mujoco\")");
+  for (double bad_step : {0.0, -1e-3, std::nan(""), 1.0}) {
+    SessionOptions o;
+    o.substep_max = bad_step;
+    EXPECT_FALSE(Session::initialize(m, o).ok()) << bad_step;
+  }
   SessionOptions odd;
-  odd.substep = 0.005;  // 12 ms is not a multiple of 5 ms
-  EXPECT_FALSE(Session::initialize(m, odd).ok());
+  odd.substep_max = 0.005;  // 12 ms in three equal substeps of 4 ms
+  auto thirds = Session::initialize(m, odd);
+  ASSERT_TRUE(thirds.ok());
+  Session::RcsParameter p;
+  ASSERT_EQ(thirds.value()->get_rcs_data("substep_s", p), RrsStatus::Ok);
+  EXPECT_DOUBLE_EQ(std::stod(p.contents), 0.004);
 }
 
 TEST_F(SessionTest, FlyByAsksForTheNextTarget) {
@@ -120,8 +131,8 @@ TEST_F(SessionTest, TheSimulatedArmFollowsWithTheLagOfThePositionLoop) {
   ASSERT_TRUE(gains.ok()) << gains.error();
   const VecX target = deg({-20, 40, -120, 30, 20, 10});
   std::vector<std::vector<StepOutput>> traces;
-  for (const char* backend : {"ode", "reference"}) {
-    auto s = open(backend);
+  for (const char* backend : {"reference", "ode", "ode"}) {
+    auto s = open(backend, false, traces.size() < 2 ? 2.5e-4 : 0.0);  // the last at the 1 ms default
     ASSERT_TRUE(s);
     ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
     ASSERT_EQ(s->set_next_target(ptp(target)), RrsStatus::Ok);
@@ -143,11 +154,19 @@ TEST_F(SessionTest, TheSimulatedArmFollowsWithTheLagOfThePositionLoop) {
     EXPECT_NEAR(out.elapsed_s, outs.back().elapsed_s + 1.2, 1e-9);
     traces.push_back(std::move(outs));
   }
-  ASSERT_EQ(traces[0].size(), traces[1].size());
-  double apart = 0;
-  for (size_t j = 0; j < traces[0].size(); ++j)
-    apart = std::max(apart, (traces[0][j].q_act - traces[1][j].q_act).cwiseAbs().maxCoeff());
-  EXPECT_LT(apart, 1e-3);  // [rad]: the two backends, same controller, same command
+  // [rad]: the two backends, same controller, same command, at 0.25 ms (measured 2.7e-4 apart along this fast
+  // move), and ODE at the 1 ms default substep against that reference (3.9e-4). (The reference's RK4 is the
+  // step-sensitive one here: its sign-function Coulomb friction costs it 8.4e-4 rad at 1 ms.)
+  auto apart = [&](int a, int b) {
+    double worst = 0;
+    for (size_t j = 0; j < traces[a].size(); ++j)
+      worst = std::max(worst, (traces[a][j].q_act - traces[b][j].q_act).cwiseAbs().maxCoeff());
+    return worst;
+  };
+  ASSERT_EQ(traces[1].size(), traces[0].size());
+  ASSERT_EQ(traces[2].size(), traces[0].size());
+  EXPECT_LT(apart(1, 0), 4e-4);
+  EXPECT_LT(apart(2, 0), 5e-4);
 }
 
 // Overshoot past the end of the last motion along `direction` [m], over the motion and `settle` cycles after.
@@ -276,7 +295,12 @@ TEST_F(SessionTest, IdentificationKinematicsAndInterpolationTime) {
   const std::vector<StepOutput> outs = run(*s);
   EXPECT_NEAR(outs[0].elapsed_s, 0.004, 1e-15);
   EXPECT_NEAR(outs.back().elapsed_s, 0.004 * outs.size(), 1e-12);
-  EXPECT_EQ(s->set_interpolation_time(0.0041), RrsStatus::InvalidArgument);  // not a multiple of 0.25 ms
+  for (double bad : {0.0, -0.004, std::nan(""), HUGE_VAL})
+    EXPECT_EQ(s->set_interpolation_time(bad), RrsStatus::InvalidArgument) << bad;
+  ASSERT_EQ(s->set_interpolation_time(0.0041), RrsStatus::Ok);  // five equal substeps of at most 1 ms
+  Session::RcsParameter substep;
+  ASSERT_EQ(s->get_rcs_data("substep_s", substep), RrsStatus::Ok);
+  EXPECT_DOUBLE_EQ(std::stod(substep.contents), 0.0041 / 5);
 }
 
 TEST_F(SessionTest, ATcpWrenchIsHeldByTheDrives) {
