@@ -17,7 +17,7 @@ namespace rds::bench {
 namespace {
 
 constexpr double kIpo = 0.012;
-const int kSubsteps = static_cast<int>(std::ceil(kIpo / SessionOptions{}.substep_max - 1e-9));
+const int kSubsteps = ipo_substeps(kIpo, SessionOptions{}.substep_max);
 const double kSubstep = kIpo / kSubsteps;
 
 RDS_BENCH_NOINLINE RrsStatus call_next_step(Session& s, StepOutput& out) {

@@ -25,5 +25,6 @@ add_library(rds_rcs rcs/profile.cpp rcs/ptp.cpp rcs/lin.cpp rcs/cartesian_sample
 target_link_libraries(rds_rcs PUBLIC rds_kinematics PRIVATE nlohmann_json::nlohmann_json)
 
 # session: one virtual controller = interpolator + cascade + dynamics (the RRS services' core).
-add_library(rds_session session/session.cpp session/path_player.cpp)
+add_library(rds_session session/session.cpp session/session_settings.cpp session/session_machine.cpp
+                        session/path_player.cpp)
 target_link_libraries(rds_session PUBLIC rds_rcs rds_control)

@@ -16,6 +16,7 @@ enum class RcsCode : int {
   FlybyZoneReduced = 103,    // blend shortened to keep a joint limit
   FlybyNoNextMotion = 104,   // fly-by at the last motion: exact stop
   OrientationIgnored = 105,  // "constant" orientation: the target's orientation is not used
+  PositioningTimeout = 106,  // session: an exact stop did not reach its point-accuracy window in time
   // Errors: the motion is refused before it starts.
   TargetOutOfReach = 201,       // no IK solution for a target pose
   TargetBeyondLimits = 202,     // target joints outside the position limits

@@ -31,8 +31,11 @@ struct Approx {
 // Speeds and accelerations of one motion (programme defaults, overridden per motion).
 struct MotionSpeeds {
   ProfileKind planner = ProfileKind::Smooth;
-  double vel_axis = 1.0, acc_axis = 1.0;  // PTP: fractions of the machine-data limits, (0, 1]
-  VecX vel_axis_each, acc_axis_each;      // the same per axis (nq values), used instead when given
+  // PTP: fractions of the machine-data limits, (0, 1]; the acceleration fraction scales the jerk limit too,
+  // the jerk fraction scales it further (smooth planner only).
+  double vel_axis = 1.0, acc_axis = 1.0, jerk_axis = 1.0;
+  VecX vel_axis_each, acc_axis_each,
+      jerk_axis_each;  // the same per axis (nq values), used instead when given
   double vel_cp = 0.3, acc_cp = 2.0, jerk_cp = 20.0;  // [m/s, m/s², m/s³]
   double vel_ori = 200 * kDegToRad, acc_ori = 400 * kDegToRad, jerk_ori = 4000 * kDegToRad;  // [rad/s…]
   OriMode ori = OriMode::Var;

@@ -84,9 +84,10 @@ std::optional<std::vector<IpoSample>> plan_ptp(const Planning& p, const VecX& q_
   const auto q_target = ptp_target(p, q_start);
   if (!q_target) return std::nullopt;
   const double oa = p.settings.override_acc;
-  PtpMotion ptp(p.model, q_start, *q_target, p.spec.speeds.planner,
-                {p.spec.speeds.vel_axis, p.spec.speeds.acc_axis * oa, p.jerk_scale,
-                 p.spec.speeds.vel_axis_each, p.spec.speeds.acc_axis_each * oa});
+  PtpMotion ptp(
+      p.model, q_start, *q_target, p.spec.speeds.planner,
+      {p.spec.speeds.vel_axis, p.spec.speeds.acc_axis * oa, p.jerk_scale * p.spec.speeds.jerk_axis,
+       p.spec.speeds.vel_axis_each, p.spec.speeds.acc_axis_each * oa, p.spec.speeds.jerk_axis_each});
   const int n = p.cycles(ptp.duration() / p.settings.override_speed);
   ptp.stretch_to(n * p.settings.ipo_cycle);
   return sample_ptp(p, ptp, n);

@@ -79,6 +79,7 @@ void read_speeds(const JsonNode& n, MotionSpeeds& s, int nq) {
   };
   per_axis("vel_axis_pct", s.vel_axis, s.vel_axis_each);
   per_axis("acc_axis_pct", s.acc_axis, s.acc_axis_each);
+  per_axis("jerk_axis_pct", s.jerk_axis, s.jerk_axis_each);
   number("vel_cp", s.vel_cp, 1);
   number("acc_cp", s.acc_cp, 1);
   number("jerk_cp", s.jerk_cp, 1);
@@ -108,9 +109,9 @@ Approx read_approx(const JsonNode& a) {
   return x;
 }
 
-#define RDS_SPEED_KEYS                                                                                    \
-  "planner", "vel_axis_pct", "acc_axis_pct", "vel_cp", "acc_cp", "jerk_cp", "vel_ori_deg", "acc_ori_deg", \
-      "jerk_ori_deg", "ori"
+#define RDS_SPEED_KEYS                                                                                      \
+  "planner", "vel_axis_pct", "acc_axis_pct", "jerk_axis_pct", "vel_cp", "acc_cp", "jerk_cp", "vel_ori_deg", \
+      "acc_ori_deg", "jerk_ori_deg", "ori"
 
 MotionSpec read_motion(const JsonNode& m, const RobotModel& model, const MotionSpeeds& defaults, int index) {
   MotionSpec spec;

@@ -9,7 +9,8 @@ PtpMotion::PtpMotion(const RobotModel& model, const VecX& q_start, const VecX& q
     const JointLimits& l = model.limits[k];
     const double fv = o.velocity_each.size() ? o.velocity_each[k] : o.velocity;
     const double fa = o.acceleration_each.size() ? o.acceleration_each[k] : o.acceleration;
-    const ProfileLimits lim{l.qd_max * fv, l.qdd_max * fa, l.qddd_max * fa * o.jerk};
+    const double fj = o.jerk * (o.jerk_each.size() ? o.jerk_each[k] : 1.0);
+    const ProfileLimits lim{l.qd_max * fv, l.qdd_max * fa, l.qddd_max * fa * fj};
     axes_.push_back(Profile::rest_to_rest(kind, q_target[k] - q_start[k], lim));
     if (axes_.back().duration() > duration_) {
       duration_ = axes_.back().duration();

@@ -15,6 +15,7 @@ struct PtpOverrides {
   double jerk = 1.0;  // further fraction of the jerk limit (½ for a motion that takes part in a fly-by)
   VecX velocity_each,
       acceleration_each;  // per axis (nq values), instead of velocity / acceleration when given
+  VecX jerk_each;         // per axis (nq values), multiplies `jerk` when given
 };
 
 struct JointCommand {

@@ -54,8 +54,10 @@ Problem validate_speeds(const MotionSpeeds& s, MotionType type) {
   if (type == MotionType::Ptp) {
     if ((e = in_range("vel_axis_pct", s.vel_axis, 0, 1, "%", 100))) return e;
     if ((e = in_range("acc_axis_pct", s.acc_axis, 0, 1, "%", 100))) return e;
+    if ((e = in_range("jerk_axis_pct", s.jerk_axis, 0, 1, "%", 100))) return e;
     for (const auto& [each, field] :
-         {std::pair{&s.vel_axis_each, "vel_axis_pct"}, std::pair{&s.acc_axis_each, "acc_axis_pct"}})
+         {std::pair{&s.vel_axis_each, "vel_axis_pct"}, std::pair{&s.acc_axis_each, "acc_axis_pct"},
+          std::pair{&s.jerk_axis_each, "jerk_axis_pct"}})
       for (Eigen::Index k = 0; k < each->size(); ++k)
         if ((e = in_range(field, (*each)[k], 0, 1, "%", 100))) {
           e->field += "/" + std::to_string(k);
@@ -82,7 +84,8 @@ Problem validate_motion(const RobotModel& model, const MotionSpec& spec) {
   if ((e = check_target(model, spec.target, ""))) return e;
   if (spec.type == MotionType::Circ && (e = check_target(model, spec.via, "via"))) return e;
   for (const auto& [each, field] : {std::pair{&spec.speeds.vel_axis_each, "vel_axis_pct"},
-                                    std::pair{&spec.speeds.acc_axis_each, "acc_axis_pct"}})
+                                    std::pair{&spec.speeds.acc_axis_each, "acc_axis_pct"},
+                                    std::pair{&spec.speeds.jerk_axis_each, "jerk_axis_pct"}})
     if (each->size() != 0 && each->size() != model.nq)
       return FieldProblem{field, "needs one value or " + std::to_string(model.nq) + " (one per axis)"};
   if ((e = validate_speeds(spec.speeds, spec.type))) return e;

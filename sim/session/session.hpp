@@ -2,8 +2,9 @@
 // One virtual robot controller (the paper's section 6): the RCS interpolator (sim/rcs) plans and emits an
 // IPO sample per cycle, the fine interpolator feeds the cascade controller (sim/control) at every control
 // substep, and a dynamics backend (ODE or the reference) moves the arm — or nothing does, in kinematic-only
-// mode, like a bare RCS module. This is the in-process core of the RRS services (issue #6): INITIALIZE,
-// SET_INITIAL_POSITION, SET_NEXT_TARGET, GET_NEXT_STEP, GET_MESSAGE; the remaining services build on it.
+// mode, like a bare RCS module. This is the in-process form of the RRS services (docs/rrs-services.md) that
+// rds-server maps one-to-one. Every service returns a status; a failure also queues a message for
+// GET_MESSAGE and leaves the session as it was.
 #include <cstdint>
 #include <deque>
 #include <memory>
@@ -18,7 +19,7 @@
 
 namespace rds {
 
-// Stable numbers (docs/rrs-services.md will list them): ≥ 0 success, < 0 failure.
+// Stable numbers (docs/rrs-services.md): ≥ 0 success, < 0 failure.
 enum class RrsStatus : int {
   Ok = 0,
   FinalStep = 1,  // GET_NEXT_STEP: the last target given is reached (the robot stands; steps go on holding)
@@ -29,6 +30,25 @@ enum class RrsStatus : int {
   Diverged = -4,       // the simulated axis left its following-error limit (the session needs a reset)
 };
 const char* rrs_status_name(RrsStatus s);
+
+// Equal control + dynamics substeps of at most substep_max [s] per IPO cycle.
+int ipo_substeps(double ipo_cycle, double substep_max);
+
+// SELECT_TARGET_TYPE (RRS leaves the numbers to the module; these are RDS's). SET_NEXT_TARGET carries joints
+// and/or a pose: which of them counts.
+enum class TargetType : int {
+  AsGiven = 0,    // joints when given, else the pose (the default)
+  Joint = 1,      // the joints; a target without joints is refused
+  Cartesian = 2,  // the pose; joints are converted by forward kinematics (keeping their Status/Turn)
+  CircVia = 3,    // this call's position is the next CIRC's auxiliary point; the type before stays selected
+};
+
+// SELECT_POINT_ACCURACY: when a motion that ends with an exact stop (no fly-by) counts as done.
+enum class PointAccuracy : int {
+  Ipo = 0,     // when the command reaches the target (the interpolator's end; the default)
+  Coarse = 1,  // then also every axis's following error inside the coarse window (default 1e-3 rad)
+  Fine = 2,    // the same with the fine window (default 1e-4 rad)
+};
 
 struct SessionOptions {
   std::string dynamics = "ode";  // "ode", "reference" or "none" (kinematic only: actual = command)
@@ -63,7 +83,8 @@ class Session {
   // INITIALIZE: the controller's gains come from the model file (its gains or design choices).
   static Expected<std::unique_ptr<Session>> initialize(RobotModelPtr model, const SessionOptions& options);
 
-  RrsStatus set_initial_position(const VecX& q);        // at rest; restarts the program clock
+  RrsStatus set_initial_position(const VecX& q);        // at rest; restarts the program clock and a
+                                                        // diverged simulation
   RrsStatus set_next_target(const MotionSpec& motion);  // a complete motion (what `rds simulate` sends)
 
   // The RRS way: modal settings, then targets. SET_NEXT_TARGET takes the motion type, speeds, planner and
@@ -77,10 +98,17 @@ class Session {
   RrsStatus set_joint_acceleration_fraction(double fraction);
   RrsStatus set_joint_speeds(const VecX& fractions);         // SET_JOINT_SPEEDS: one per axis, (0, 1]
   RrsStatus set_joint_accelerations(const VecX& fractions);  // SET_JOINT_ACCELERATIONS
+  RrsStatus set_joint_jerks(const VecX& fractions);          // SET_JOINT_JERKS (smooth planner)
   RrsStatus set_override_speed(double fraction);             // SET_OVERRIDE_SPEED, for motions planned next
   RrsStatus select_flyby_mode(bool on);                      // SELECT_FLYBY_MODE
   RrsStatus set_flyby_criterion(const Approx& criterion);    // SELECT_FLYBY_CRITERIA + its parameter
   RrsStatus cancel_flyby_criteria();                         // CANCEL_FLYBY_CRITERIA
+  RrsStatus select_target_type(TargetType type, const Target& position = {});  // SELECT_TARGET_TYPE
+  // SELECT_POINT_ACCURACY / SET_POINT_ACCURACY_PARAMETER (window [rad], (0, 0.1]). A stop that does not get
+  // inside its window within settle_timeout_s goes on with warning 106.
+  RrsStatus select_point_accuracy(PointAccuracy accuracy);
+  RrsStatus set_point_accuracy_parameter(PointAccuracy accuracy, double window_rad);
+  static constexpr double settle_timeout_s = 2.0;
   RrsStatus set_next_target(int target_id, const Target& target);  // SET_NEXT_TARGET
   int current_target_id() const { return last_.motion; }           // GET_CURRENT_TARGETID
 
@@ -120,13 +148,14 @@ class Session {
   RrsStatus cancel_motion();
   // RESET: drops the queued motions and messages; the robot stands at its last command position.
   RrsStatus reset();
-  // TERMINATE: the session takes no further calls (wrong state) and releases its dynamics.
+  // TERMINATE: the session takes no further calls (wrong state) and releases its dynamics. RESET after a
+  // divergence brings it back (the robot at rest on its last command, the clock at 0; settings are kept).
   void terminate();
   // SET_TCP_WRENCH (beyond RRS): the wrench [fx fy fz mx my mz] the tool exerts on its surroundings at the
   // TCP, in TCP axes [N, N·m] (e.g. a process force); no effect without dynamics.
   RrsStatus set_tcp_wrench(const Vec6& wrench);
   RrsStatus get_next_step(StepOutput& out);  // one IPO cycle
-  void finish_program();                     // no more targets: a pending fly-by stops exactly
+  RrsStatus finish_program();                // no more targets: a pending fly-by stops exactly
   // SET_PAYLOAD_PARAMETER: a rigid load on the flange (COM and inertia in flange axes); no effect without
   // dynamics.
   RrsStatus set_payload(const Payload& payload);
@@ -139,8 +168,19 @@ class Session {
  private:
   Session(RobotModelPtr model, const SessionOptions& options, std::vector<CascadeGains> gains);
   RrsStatus fail(RrsStatus s, const std::string& text);
+  enum class Needs {
+    Session,
+    Position,
+    Idle
+  };  // what a service needs: a live session, an initial
+      // position, no motion queued (implies a live session)
+  std::optional<RrsStatus> wrong_state(const char* service, Needs needs);
+  bool settling_due(const IpoSample& next) const;  // an exact stop the point accuracy must wait for
+  bool in_position() const;
+  bool settled();  // in position, or given up after settle_timeout_s (warning 106), for the current stop
+  bool read_rcs_data(const std::string& id, RcsParameter& out) const;  // false: no such parameter
   RrsStatus set_positive(const char* service, double x, double hi, const char* unit, double& field);
-  RrsStatus set_joint_fractions(const char* service, const VecX& fractions, bool velocity);
+  RrsStatus set_joint_fractions(const char* service, const VecX& fractions, VecX MotionSpeeds::*each);
   void collect_messages();
   RrsStatus advance(const IpoSample& target, StepOutput& out);
   bool busy() const { return interpolator_ && interpolator_->busy(); }
@@ -165,6 +205,13 @@ class Session {
   bool flyby_on_ = false;
   Approx criterion_;
   std::optional<Target> circ_via_;  // the first of a CIRC's two targets
+  TargetType target_type_ = TargetType::AsGiven;
+  PointAccuracy accuracy_ = PointAccuracy::Ipo;
+  double window_[3] = {0, 1e-3, 1e-4};  // [rad] by PointAccuracy
+  std::optional<IpoSample> held_;       // the next motion's first sample while the axes settle
+  IpoStatus held_status_ = IpoStatus::Ok;
+  double settling_since_ = -1;  // [s] clock time the current settling began (< 0: none)
+  bool stop_settled_ = false;   // the current stop is done with (in position or timed out)
   int substeps_ = 1;
   size_t seen_ = 0;  // interpolator messages already queued
   bool diverged_ = false;

@@ -10,38 +10,13 @@
 #include "sim/control/design.hpp"
 #include "sim/kinematics/forward_kinematics.hpp"
 #include "sim/kinematics/jacobian.hpp"
-#include "tests/rcs/rcs_fixture.hpp"
+#include "tests/session/session_fixture.hpp"
 
 namespace rds {
 namespace {
 
 using test::deg;
-
-class SessionTest : public test::RcsTest {
- protected:
-  std::unique_ptr<Session> open(const std::string& dynamics, bool feedforward = false,
-                                double substep_max = 0) {
-    SessionOptions o;
-    o.dynamics = dynamics;
-    if (substep_max > 0) o.substep_max = substep_max;
-    o.velocity_feedforward = feedforward;
-    auto s = Session::initialize(m, o);
-    EXPECT_TRUE(s.ok()) << s.error();
-    return s.ok() ? std::move(s).value() : nullptr;
-  }
-  // Steps until FinalStep; returns every output.
-  static std::vector<StepOutput> run(Session& s, int limit = 5000) {
-    std::vector<StepOutput> outs;
-    StepOutput out;
-    for (int k = 0; k < limit; ++k) {
-      const RrsStatus st = s.get_next_step(out);
-      EXPECT_TRUE(st == RrsStatus::Ok || st == RrsStatus::FinalStep) << rrs_status_name(st);
-      outs.push_back(out);
-      if (st != RrsStatus::Ok) break;
-    }
-    return outs;
-  }
-};
+using test::SessionTest;
 
 TEST_F(SessionTest, KinematicOnlyGivesActualEqualToCommand) {
   auto s = open("none");

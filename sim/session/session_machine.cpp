@@ -1,0 +1,214 @@
+// The machine-side services of a session: dynamics and work frames, RCS data (machine data and controller
+// gains by parameter id), payload and tool wrench, identification, kinematics and the IPO cycle.
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include "sim/control/design.hpp"
+#include "sim/dynamics/dynamics_data.hpp"
+#include "sim/kinematics/forward_kinematics.hpp"
+#include "sim/rcs/validate_motion.hpp"
+#include "sim/session/session.hpp"
+
+namespace rds {
+
+RrsStatus Session::select_dynamics(const std::string& dynamics) {
+  if (auto bad = wrong_state("SELECT_DYNAMICS", Needs::Idle)) return *bad;
+  if (dynamics != "ode" && dynamics != "reference" && dynamics != "none")
+    return fail(RrsStatus::InvalidArgument, "SELECT_DYNAMICS: \"ode\", \"reference\" or \"none\"");
+  RobotState state;  // continue from where the arm stands (at rest on the last command without dynamics)
+  state.q = loop_ ? loop_->state().q : last_.q;
+  state.qd = loop_ ? loop_->state().qd : VecX::Zero(model_->nq);
+  state.time = last_.t;
+  const std::string before = options_.dynamics;
+  options_.dynamics = dynamics;
+  if (const std::string bad = make_world(); !bad.empty()) {
+    options_.dynamics = before;
+    make_world();
+    return fail(RrsStatus::InvalidArgument, "SELECT_DYNAMICS: " + bad);
+  }
+  if (interpolator_ && state.q.size()) rebuild_loop(state);
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::select_work_frames(const Iso3& X_WB, const Iso3& X_FT) {
+  if (auto bad = wrong_state("SELECT_WORK_FRAMES", Needs::Idle)) return *bad;
+  for (const Iso3* X : {&X_WB, &X_FT})
+    if (!X->matrix().allFinite() || (X->linear().transpose() * X->linear() - Mat3::Identity()).norm() > 1e-9)
+      return fail(RrsStatus::InvalidArgument, "SELECT_WORK_FRAMES: frames must be finite rigid transforms");
+  auto changed = std::make_shared<RobotModel>(*model_);
+  changed->base = X_WB;
+  changed->tool = X_FT;
+  RobotState state;
+  if (loop_) state = loop_->state();
+  RobotModelPtr before = model_;
+  model_ = std::move(changed);
+  if (const std::string bad = make_world(); !bad.empty()) {
+    model_ = std::move(before);  // nothing changes
+    make_world();
+    if (loop_ && state.q.size()) rebuild_loop(state);
+    return fail(RrsStatus::InvalidArgument, "SELECT_WORK_FRAMES: " + bad);
+  }
+  ik_ = InverseKinematics(model_);
+  if (interpolator_) {
+    restart_at(last_.q);
+    if (state.q.size()) rebuild_loop(state);
+  }
+  return RrsStatus::Ok;
+}
+
+std::vector<std::string> Session::rcs_parameter_ids() const {
+  std::vector<std::string> ids = {"robot", "dynamics", "ipo_cycle_s", "substep_s", "override_speed"};
+  for (const std::string& axis : model_->joint_names)
+    for (const char* p : {".K_PP", ".K_P", ".K_I", ".q_min_rad", ".q_max_rad", ".qd_max_rad_s",
+                          ".qdd_max_rad_s2", ".gear_ratio", ".motor_torque_max_Nm"})
+      ids.push_back(axis + p);
+  return ids;
+}
+
+bool Session::read_rcs_data(const std::string& id, RcsParameter& out) const {
+  auto num = [](double v) { return format_text("%.17g", v); };
+  out = {id, {}, false};
+  const RobotModel& m = *model_;
+  if (id == "robot")
+    out.contents = m.name;
+  else if (id == "dynamics")
+    out.contents = options_.dynamics;
+  else if (id == "ipo_cycle_s")
+    out.contents = num(options_.planner.ipo_cycle), out.writable = true;
+  else if (id == "substep_s")
+    out.contents = num(options_.planner.ipo_cycle / substeps_);
+  else if (id == "override_speed")
+    out.contents = num(options_.planner.override_speed), out.writable = true;
+  else {
+    const size_t dot = id.find('.');
+    const auto axis = std::find(m.joint_names.begin(), m.joint_names.end(), id.substr(0, dot));
+    if (dot == std::string::npos || axis == m.joint_names.end()) return false;
+    const int k = static_cast<int>(axis - m.joint_names.begin());
+    const std::string p = id.substr(dot + 1);
+    const bool gains = !gains_.empty();
+    if (p == "K_PP" && gains)
+      out.contents = num(gains_[k].K_PP), out.writable = true;
+    else if (p == "K_P" && gains)
+      out.contents = num(gains_[k].K_P), out.writable = true;
+    else if (p == "K_I" && gains)
+      out.contents = num(gains_[k].K_I), out.writable = true;
+    else if (p == "q_min_rad")
+      out.contents = num(m.limits[k].q_min);
+    else if (p == "q_max_rad")
+      out.contents = num(m.limits[k].q_max);
+    else if (p == "qd_max_rad_s")
+      out.contents = num(m.limits[k].qd_max);
+    else if (p == "qdd_max_rad_s2")
+      out.contents = num(m.limits[k].qdd_max);
+    else if (p == "gear_ratio")
+      out.contents = num(m.drives[k].gear_ratio);
+    else if (p == "motor_torque_max_Nm")
+      out.contents = num(m.drives[k].motor_torque_max);
+    else
+      return false;
+  }
+  return true;
+}
+
+RrsStatus Session::get_rcs_data(const std::string& id, RcsParameter& out) {
+  if (auto bad = wrong_state("GET_RCS_DATA", Needs::Session)) return *bad;
+  if (!read_rcs_data(id, out))
+    return fail(RrsStatus::InvalidArgument, "GET_RCS_DATA: no parameter \"" + id + "\"");
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::modify_rcs_data(const std::string& id, const std::string& contents) {
+  if (auto bad = wrong_state("MODIFY_RCS_DATA", Needs::Session)) return *bad;
+  RcsParameter current;
+  if (!read_rcs_data(id, current))
+    return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: no parameter \"" + id + "\"");
+  if (!current.writable)
+    return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: \"" + id + "\" is read-only");
+  char* end = nullptr;
+  const double v = std::strtod(contents.c_str(), &end);
+  if (contents.empty() || *end != '\0' || !std::isfinite(v))
+    return fail(RrsStatus::InvalidArgument,
+                "MODIFY_RCS_DATA: \"" + id + "\" needs a number, got \"" + contents + "\"");
+  if (id == "ipo_cycle_s") return set_interpolation_time(v);
+  if (id == "override_speed") return set_override_speed(v);
+  if (auto bad = wrong_state("MODIFY_RCS_DATA", Needs::Idle)) return *bad;
+  if (!(v > 0)) return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: \"" + id + "\" must be > 0");
+  const int k = static_cast<int>(
+      std::find(model_->joint_names.begin(), model_->joint_names.end(), id.substr(0, id.find('.'))) -
+      model_->joint_names.begin());
+  const std::string p = id.substr(id.find('.') + 1);
+  CascadeGains g = gains_[k];
+  (p == "K_PP" ? g.K_PP : p == "K_P" ? g.K_P : g.K_I) = v;
+  if (auto d = analyse_gains(axis_plant(*model_, k, true, model_->home), g); !d)
+    return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: " + id + " = " + contents + ": " + d.error());
+  gains_[k] = g;
+  if (loop_) rebuild_loop(loop_->state());  // standing still: the integrators start afresh
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::set_payload(const Payload& payload) {
+  if (auto bad = wrong_state("SET_PAYLOAD_PARAMETER", Needs::Session)) return *bad;
+  if (auto bad = validate_payload(payload))
+    return fail(RrsStatus::InvalidArgument, "SET_PAYLOAD_PARAMETER: " + *bad);
+  payload_ = payload;
+  if (dynamics_ && dynamics_->set_payload(payload) != Status::Ok)
+    return fail(RrsStatus::InvalidArgument, "SET_PAYLOAD_PARAMETER: " + dynamics_->error_message());
+  return RrsStatus::Ok;
+}
+
+Session::RobotStamp Session::robot_stamp() const {
+  return {model_->name, "RDS virtual controller (RCS interpolator, P-PI-PT1 cascade)",
+          "rds 0.2 (rds-program/1, rds-model/1), dynamics " + options_.dynamics};
+}
+
+RrsStatus Session::forward_kinematic(const VecX& q, Iso3& X_WT, int& status, int& turn) {
+  if (auto bad = wrong_state("GET_FORWARD_KINEMATIC", Needs::Session)) return *bad;
+  if (q.size() != model_->nq || !q.allFinite())
+    return fail(RrsStatus::InvalidArgument,
+                "GET_FORWARD_KINEMATIC: needs " + std::to_string(model_->nq) + " finite joint values");
+  X_WT = tcp_in_world(*model_, q);
+  status = ik_.status_bits(q).value_or(0);
+  turn = ik_.turn_bits(q);
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::inverse_kinematic(const Target& pose, const VecX& seed, VecX& q) {
+  if (auto bad = wrong_state("GET_INVERSE_KINEMATIC", Needs::Session)) return *bad;
+  if (!pose.X_WT || !pose.X_WT->matrix().allFinite())
+    return fail(RrsStatus::InvalidArgument, "GET_INVERSE_KINEMATIC: needs a finite pose");
+  if (seed.size() != 0 && (seed.size() != model_->nq || !seed.allFinite()))
+    return fail(RrsStatus::InvalidArgument, "GET_INVERSE_KINEMATIC: the seed needs " +
+                                                std::to_string(model_->nq) + " finite joint values");
+  IkRequest req;
+  req.X_WT = *pose.X_WT;
+  req.seed = seed.size() ? seed : last_.q.size() ? last_.q : model_->home;
+  req.status = pose.status;
+  req.turn = pose.turn;
+  const IkResult r = ik_.solve(req);
+  if (r.solutions.empty()) return fail(RrsStatus::MotionRefused, "GET_INVERSE_KINEMATIC: " + r.error);
+  q = r.solutions.front().q;
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::set_interpolation_time(double ipo) {
+  if (auto bad = wrong_state("SET_INTERPOLATION_TIME", Needs::Idle)) return *bad;
+  PlannerSettings next = options_.planner;
+  next.ipo_cycle = ipo;
+  if (auto bad = validate_settings(next))
+    return fail(RrsStatus::InvalidArgument, "SET_INTERPOLATION_TIME: " + bad->text());
+  options_.planner = next;
+  substeps_ = ipo_substeps(ipo, options_.substep_max);
+  if (interpolator_) restart_at(last_.q);
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::set_tcp_wrench(const Vec6& w) {
+  if (auto bad = wrong_state("SET_TCP_WRENCH", Needs::Session)) return *bad;
+  if (!w.allFinite()) return fail(RrsStatus::InvalidArgument, "SET_TCP_WRENCH: needs 6 finite values");
+  tcp_wrench_ = w;
+  if (dynamics_) dynamics_->options().tool_wrench = flange_wrench_from_tcp(*model_, w);
+  return RrsStatus::Ok;
+}
+
+}  // namespace rds
