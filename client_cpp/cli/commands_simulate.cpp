@@ -1,6 +1,8 @@
 // rds simulate: a robot program through the virtual controller session, with the service calls an OLP
 // front-end makes (SET_INITIAL_POSITION, SET_NEXT_TARGET on "need more data" or "final step", GET_NEXT_STEP
 // per IPO cycle); JSON summary of how the simulated robot really moved, CSV trace per IPO step.
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -16,14 +18,15 @@ namespace {
 
 struct Args {
   std::string model, program, planner, dynamics = "ode", out;
-  double payload_kg = 0, settle_s = 0.5, substep_s = 0;  // 0: the session's default
-  bool feedforward = false;
+  double payload_kg = 0, settle_s = 0.5, substep_s = SessionOptions{}.substep_max;
+  bool feedforward = true;
 };
 
 struct Summary {
   VecX max_following_error, max_motor_torque;
   double max_tcp_deviation = 0, cycle_time = 0;
   uint64_t saturated = 0, at_limit = 0;
+  std::vector<Vec3> tcp_cmd, tcp_act;  // per IPO step [m]
   explicit Summary(int n) : max_following_error(VecX::Zero(n)), max_motor_torque(VecX::Zero(n)) {}
   void add(const StepOutput& o) {
     max_following_error = max_following_error.cwiseMax(o.following_error.cwiseAbs());
@@ -31,8 +34,33 @@ struct Summary {
     max_tcp_deviation = std::max(max_tcp_deviation, (o.X_act.translation() - o.X_cmd.translation()).norm());
     saturated |= o.torque_saturated;
     at_limit |= o.at_limit;
+    tcp_cmd.push_back(o.X_cmd.translation());
+    tcp_act.push_back(o.X_act.translation());
   }
 };
+
+double distance_to_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + u * ab)).norm();
+}
+
+// The largest distance from a simulated TCP position to the command path (the polyline through the
+// command positions), searched within ±window steps of the same instant — the part of the path the robot is
+// on, even where the path comes back near itself. Unlike the distance to the command at the same instant, a
+// robot that lags along its path does not count.
+double max_path_deviation(const std::vector<Vec3>& cmd, const std::vector<Vec3>& act, long window) {
+  double worst = 0;
+  const long n = static_cast<long>(cmd.size());
+  for (long j = 0; j < n; ++j) {
+    double nearest = (act[j] - cmd[j]).norm();
+    for (long i = std::max(0L, j - window); i < std::min(n - 1, j + window); ++i)
+      nearest = std::min(nearest, distance_to_segment(act[j], cmd[i], cmd[i + 1]));
+    worst = std::max(worst, nearest);
+  }
+  return worst;
+}
 
 void csv_header(std::ostream& csv, int n) {
   csv << "t";
@@ -60,7 +88,7 @@ nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args
   options.dynamics = a.dynamics;
   options.planner = program.settings;
   options.velocity_feedforward = a.feedforward;
-  if (a.substep_s > 0) options.substep_max = a.substep_s;
+  options.substep_max = a.substep_s;
   auto opened = Session::initialize(m, options);
   if (!opened) throw UsageError(opened.error());
   Session& s = *opened.value();
@@ -120,6 +148,8 @@ nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args
           {"simulated_s", o.elapsed_s},
           {"max_following_error", to_json(sum.max_following_error)},
           {"max_tcp_deviation_m", sum.max_tcp_deviation},
+          {"max_path_deviation_m",
+           max_path_deviation(sum.tcp_cmd, sum.tcp_act, std::lround(2.0 / program.settings.ipo_cycle))},
           {"max_motor_torque", to_json(sum.max_motor_torque)},
           {"saturated_axes", axis_names(*m, sum.saturated)},
           {"axes_at_limit", axis_names(*m, sum.at_limit)},
@@ -139,7 +169,7 @@ void run_simulate(const Args& a) {
   if (!loaded) throw UsageError(loaded.error());
   if (!(a.payload_kg >= 0) || a.payload_kg > 1e4) throw UsageError("--payload-kg: must be in [0, 1e4] kg");
   if (!(a.settle_s >= 0) || a.settle_s > 60) throw UsageError("--settle: must be in [0, 60] s");
-  if (!(a.substep_s >= 0) || a.substep_s > 0.1) throw UsageError("--substep: must be in (0, 0.1] s");
+  if (!(a.substep_s > 0) || a.substep_s > 0.1) throw UsageError("--substep: must be in (0, 0.1] s");
   bool ok = true;
   if (a.planner != "both") {
     print_json(simulate_once(m, *loaded, a, a.planner, a.out, ok));
@@ -185,8 +215,9 @@ void add_simulate_command(CLI::App& app) {
   sub->add_option(
       "--substep", a->substep_s,
       "largest control + dynamics step [s] (default 0.001): each IPO cycle is split into equal substeps");
-  sub->add_flag("--velocity-feedforward", a->feedforward,
-                "feed the command velocity into the position loop (off: the paper's P-PI cascade)");
+  sub->add_flag("--velocity-feedforward,!--no-velocity-feedforward", a->feedforward,
+                "the command velocity into the position loop (default on, as industrial controllers run; "
+                "off: the paper's bare P-PI cascade, each axis trailing its command by q̇/K_PP)");
   sub->add_option(
       "--out", a->out,
       "CSV per IPO step: t, q_cmd, q_act, qd_act, tau_motor per axis, tcp_cmd_x/y/z, tcp_act_x/y/z, status");

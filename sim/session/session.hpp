@@ -61,7 +61,9 @@ struct SessionOptions {
   // [rad], every axis; 0 = per axis 2·q̇_max/K_PP, twice the lag of the P position loop at full speed
   // (without velocity feed-forward the axis trails its command by q̇/K_PP).
   double following_error_max = 0;
-  bool velocity_feedforward = false;  // command velocity into the position loop's output (docs/control.md)
+  // The command velocity into the position loop's output (docs/control.md), as industrial controllers run
+  // their axes; off: the paper's bare P-PI cascade, where each axis trails its command by q̇/K_PP.
+  bool velocity_feedforward = true;
 };
 
 struct StepOutput {

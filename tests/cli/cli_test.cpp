@@ -354,7 +354,15 @@ TEST(Cli, SimulateAProgram) {
   const auto j = a.json();
   EXPECT_EQ(j["ok"], true);
   EXPECT_GT(j["max_tcp_deviation_m"].get<double>(), 1e-3);  // the simulated arm lags its command
+  // ... less so from its path (the nearest point on it) than from where the command is at that instant.
+  EXPECT_GT(j["max_path_deviation_m"].get<double>(), 0.0);
+  EXPECT_LT(j["max_path_deviation_m"].get<double>(), j["max_tcp_deviation_m"].get<double>());
   EXPECT_EQ(j["max_following_error"].size(), 6u);
+  // Without velocity feed-forward every axis trails by q̇/K_PP: a larger lag.
+  const CliRun bare = rds("simulate " + kPuma + prog + " --no-velocity-feedforward");
+  ASSERT_EQ(bare.exit_code, 0) << bare.err;
+  EXPECT_GT(bare.json()["max_tcp_deviation_m"].get<double>(), 2 * j["max_tcp_deviation_m"].get<double>());
+  EXPECT_EQ(rds("simulate " + kPuma + prog + " --substep 0").exit_code, 2);
   std::ifstream in(stem + "_a.csv");
   std::string header;
   std::getline(in, header);

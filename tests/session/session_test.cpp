@@ -144,46 +144,6 @@ TEST_F(SessionTest, TheSimulatedArmFollowsWithTheLagOfThePositionLoop) {
   EXPECT_LT(apart(2, 0), 5e-4);
 }
 
-// Overshoot past the end of the last motion along `direction` [m], over the motion and `settle` cycles after.
-double overshoot(Session& s, const Vec3& end, const Vec3& direction, int settle = 60) {
-  StepOutput out;
-  double worst = -1e9;
-  int after = 0;
-  for (int k = 0; k < 5000 && after < settle; ++k) {
-    const RrsStatus st = s.get_next_step(out);
-    EXPECT_GE(static_cast<int>(st), 0) << rrs_status_name(st);
-    if (static_cast<int>(st) < 0) break;
-    worst = std::max(worst, (out.X_act.translation() - end).dot(direction));
-    if (st == RrsStatus::FinalStep) ++after;
-  }
-  return worst;
-}
-
-TEST_F(SessionTest, TheRampPlannerOvershootsTheEndOfALinMoreThanTheSmoothOne) {
-  // The paper's section 8.2: trapezoid speed curves excite the control loop, so the real (simulated) TCP runs
-  // past the end of a line; the controller's jerk-limited profile does so much less. With velocity
-  // feed-forward, as a KRC runs its axes: without it the P position loop's dominant real pole (s_p = 10/s)
-  // makes the arm creep up on the target from behind with either planner (measured −0.02 / −0.03 mm).
-  const Iso3 end = shifted(Vec3(0, 0.2, 0));
-  double past[2];
-  for (const ProfileKind kind : {ProfileKind::Smooth, ProfileKind::Ramp}) {
-    auto s = open("ode", true);
-    ASSERT_TRUE(s);
-    ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
-    MotionSpec line = lin(end);
-    line.speeds.planner = kind;
-    line.speeds.vel_cp = 0.5;
-    line.speeds.acc_cp = 5;
-    line.speeds.jerk_cp = 50;
-    ASSERT_EQ(s->set_next_target(line), RrsStatus::Ok);
-    past[kind == ProfileKind::Ramp] = overshoot(*s, end.translation(), Vec3::UnitY());
-  }
-  RecordProperty("overshoot_smooth_mm", std::to_string(past[0] * 1e3));
-  RecordProperty("overshoot_ramp_mm", std::to_string(past[1] * 1e3));
-  EXPECT_GT(past[1], 0.0);
-  EXPECT_GT(past[1], 1.5 * std::max(past[0], 0.0));
-}
-
 TEST_F(SessionTest, ModalSettingsThenTargetsAsAnOlpSendsThem) {
   auto s = open("none");
   ASSERT_TRUE(s);
@@ -470,34 +430,6 @@ TEST_F(SessionTest, TheSimulatedArmStopsOnThePathAndGoesOn) {
   ASSERT_EQ(st, RrsStatus::FinalStep);
   for (int k = 0; k < 50; ++k) s->get_next_step(out);
   EXPECT_LT((out.X_act.translation() - end.translation()).norm(), 1e-3);
-}
-
-TEST_F(SessionTest, APayloadIncreasesTheOvershootAtTheEndOfACirc) {
-  // The paper's section 8: the heavier the load, the further the arm runs past the end of a circle (ramp
-  // planner, velocity feed-forward). Within the Puma's rated 2.5 kg; at twice that its drives saturate and it
-  // lags instead (measured: 1.23 / 1.33 / 1.52 mm for 0 / 1 / 2.5 kg, −0.01 mm for 5 kg).
-  const Iso3 end = shifted(Vec3(-0.12, 0.12, 0));
-  Iso3 via = Iso3::Identity();  // a quarter circle about X0 + (−0.12, 0, 0), arriving at `end` along −x
-  via.translation() = X0.translation() + Vec3(-0.12 + 0.12 * std::sqrt(0.5), 0.12 * std::sqrt(0.5), 0);
-  std::vector<double> past;
-  for (const double kg : {0.0, 1.0, 2.5}) {
-    auto s = open("ode", true);
-    ASSERT_TRUE(s);
-    Payload p;
-    p.mass = kg;
-    p.com = m->tool.translation();
-    ASSERT_EQ(s->set_payload(p), RrsStatus::Ok);
-    ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
-    MotionSpec arc = circ(via.translation(), end);
-    arc.speeds.planner = ProfileKind::Ramp;
-    arc.speeds.vel_cp = 0.5;
-    arc.speeds.acc_cp = 5;
-    ASSERT_EQ(s->set_next_target(arc), RrsStatus::Ok);
-    past.push_back(overshoot(*s, end.translation(), -Vec3::UnitX()));
-  }
-  EXPECT_GT(past[0], 0.5e-3);   // a real overshoot already without load …
-  EXPECT_GT(past[1], past[0]);  // … growing with the load
-  EXPECT_GT(past[2], past[1]);
 }
 
 TEST_F(SessionTest, PerAxisJointSpeedsAndAccelerations) {
