@@ -1,9 +1,10 @@
-// The virtual controller session (issue #6): one GET_NEXT_STEP of the Puma 560 (one 12 ms IPO cycle = 12
-// control + dynamics substeps of 1 ms, the session's default, with the fine interpolation) on the ODE world
-// and on the reference, beside the bare dynamics step of the same model at the same substep in the same run;
-// and a whole 11.6 s program (models/programs/puma_corner.json three times: PTP, LIN corners, CIRC, fly-by,
-// WAIT) through the services, with the distribution of the GET_NEXT_STEP wall times. Targets: session step
-// ≤ 1.5× the bare steps; ≥ 100× real time with ODE. Reproduce with scripts/bench.sh.
+// The virtual controller session (issue #6): one GET_NEXT_STEP of the Puma 560 (one 12 ms IPO cycle = 48
+// control + dynamics substeps of 0.25 ms, the session's default, or 12 of 1 ms, the fast setting; with the
+// fine interpolation) on the ODE world and on the reference, beside the bare dynamics step of the same model
+// at the same substep in the same run; and a whole 11.6 s program (models/programs/puma_corner.json three
+// times: PTP, LIN corners, CIRC, fly-by, WAIT) through the services, with the distribution of the
+// GET_NEXT_STEP wall times. Targets: session step ≤ 1.5× the bare steps; ≥ 100× real time with ODE. Reproduce
+// with scripts/bench.sh.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -17,23 +18,27 @@ namespace rds::bench {
 namespace {
 
 constexpr double kIpo = 0.012;
-const int kSubsteps = ipo_substeps(kIpo, SessionOptions{}.substep_max);
-const double kSubstep = kIpo / kSubsteps;
+const double kDefault = SessionOptions{}.substep_max, kFast = 1e-3;  // [s] largest substeps
+
+SessionOptions options(const char* dynamics, double substep_max) {
+  SessionOptions o;
+  o.dynamics = dynamics;
+  o.substep_max = substep_max;
+  return o;
+}
 
 RDS_BENCH_NOINLINE RrsStatus call_next_step(Session& s, StepOutput& out) {
   return s.get_next_step(out);
 }
 
-RDS_BENCH_NOINLINE Status call_bare_step(Dynamics& d, RobotState& s, const VecX& tau) {
-  return d.step(s, tau, kSubstep);
+RDS_BENCH_NOINLINE Status call_bare_step(Dynamics& d, RobotState& s, const VecX& tau, double dt) {
+  return d.step(s, tau, dt);
 }
 
 // The Puma swinging between two poses by PTP with fly-by: targets are sent (untimed) when the session asks.
-void session_benchmark(benchmark::State& state, const char* dynamics) {
+void session_benchmark(benchmark::State& state, const char* dynamics, double substep_max) {
   const RobotModelPtr& model = environment().model;
-  SessionOptions o;
-  o.dynamics = dynamics;
-  auto opened = Session::initialize(model, o);
+  auto opened = Session::initialize(model, options(dynamics, substep_max));
   if (!opened) {
     state.SkipWithError(opened.error().c_str());
     return;
@@ -67,9 +72,10 @@ void session_benchmark(benchmark::State& state, const char* dynamics) {
       benchmark::Counter(static_cast<double>(state.iterations()) * kIpo, benchmark::Counter::kIsRate);
 }
 
-void bare_benchmark(benchmark::State& state, RobotFixture& f, const char* backend) {
+void bare_benchmark(benchmark::State& state, RobotFixture& f, const char* backend, double substep_max) {
+  const double dt = kIpo / ipo_substeps(kIpo, substep_max);
   OdeOptions ode;
-  ode.max_step = kSubstep;  // one dWorldStep per substep, as in the session
+  ode.max_step = dt;  // one dWorldStep per substep, as in the session
   auto made = make_dynamics(backend, f.model, ode);
   if (!made) {
     state.SkipWithError(made.error().c_str());
@@ -85,17 +91,17 @@ void bare_benchmark(benchmark::State& state, RobotFixture& f, const char* backen
       s = start;
       k = 1;
     }
-    failed += call_bare_step(d, s, hold) != Status::Ok;
+    failed += call_bare_step(d, s, hold, dt) != Status::Ok;
   }
   if (failed) state.SkipWithError(d.error_message().c_str());
   state.counters["sim_s_per_wall_s"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * kSubstep, benchmark::Counter::kIsRate);
+      benchmark::Counter(static_cast<double>(state.iterations()) * dt, benchmark::Counter::kIsRate);
 }
 
 // The program three times over (it ends where it starts), as an OLP front-end runs it: targets on "need more
 // data" / "final step", GET_NEXT_STEP per IPO cycle. Everything is timed, planning included; the
 // distribution of single GET_NEXT_STEP calls goes into counters (µs).
-void program_benchmark(benchmark::State& state, const char* dynamics) {
+void program_benchmark(benchmark::State& state, const char* dynamics, double substep_max) {
   const RobotModelPtr& model = environment().model;
   auto program = load_program(std::string(RDS_SOURCE_DIR) + "/models/programs/puma_corner.json", *model);
   if (!program || model->name.find("560") == std::string::npos) {
@@ -104,8 +110,7 @@ void program_benchmark(benchmark::State& state, const char* dynamics) {
   }
   std::vector<MotionSpec> motions;
   for (int k = 0; k < 3; ++k) motions.insert(motions.end(), program->motions.begin(), program->motions.end());
-  SessionOptions o;
-  o.dynamics = dynamics;
+  SessionOptions o = options(dynamics, substep_max);
   o.planner = program->settings;
   std::vector<double> step_us;
   double simulated = 0;
@@ -148,30 +153,32 @@ void program_benchmark(benchmark::State& state, const char* dynamics) {
 
 }  // namespace
 
-BENCHMARK_DEFINE_F(RobotFixture, session_program_ode)(benchmark::State& state) {
-  program_benchmark(state, "ode");
-}
-BENCHMARK_DEFINE_F(RobotFixture, session_program_reference)(benchmark::State& state) {
-  program_benchmark(state, "reference");
-}
-BENCHMARK_DEFINE_F(RobotFixture, session_step_ode)(benchmark::State& state) {
-  session_benchmark(state, "ode");
-}
-BENCHMARK_DEFINE_F(RobotFixture, session_step_reference)(benchmark::State& state) {
-  session_benchmark(state, "reference");
-}
-BENCHMARK_DEFINE_F(RobotFixture, bare_ode_substep)(benchmark::State& state) {
-  bare_benchmark(state, *this, "ode");
-}
-BENCHMARK_DEFINE_F(RobotFixture, bare_reference_substep)(benchmark::State& state) {
-  bare_benchmark(state, *this, "reference");
-}
+#define RDS_SESSION_BENCH(name, fn, dynamics, substep)               \
+  BENCHMARK_DEFINE_F(RobotFixture, name)(benchmark::State & state) { \
+    fn(state, dynamics, substep);                                    \
+  }
+#define RDS_BARE_BENCH(name, dynamics, substep)                      \
+  BENCHMARK_DEFINE_F(RobotFixture, name)(benchmark::State & state) { \
+    bare_benchmark(state, *this, dynamics, substep);                 \
+  }
+RDS_SESSION_BENCH(session_program_ode, program_benchmark, "ode", kDefault)
+RDS_SESSION_BENCH(session_program_ode_1ms, program_benchmark, "ode", kFast)
+RDS_SESSION_BENCH(session_program_reference, program_benchmark, "reference", kDefault)
+RDS_SESSION_BENCH(session_step_ode, session_benchmark, "ode", kDefault)
+RDS_SESSION_BENCH(session_step_ode_1ms, session_benchmark, "ode", kFast)
+RDS_SESSION_BENCH(session_step_reference, session_benchmark, "reference", kDefault)
+RDS_BARE_BENCH(bare_ode_substep, "ode", kDefault)
+RDS_BARE_BENCH(bare_ode_1ms, "ode", kFast)
+RDS_BARE_BENCH(bare_reference_substep, "reference", kDefault)
 
 BENCHMARK_REGISTER_F(RobotFixture, session_program_ode)->Unit(benchmark::kMillisecond)->MinTime(5);
+BENCHMARK_REGISTER_F(RobotFixture, session_program_ode_1ms)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK_REGISTER_F(RobotFixture, session_program_reference)->Unit(benchmark::kMillisecond)->MinTime(5);
 BENCHMARK_REGISTER_F(RobotFixture, session_step_ode)->Apply(configure);
+BENCHMARK_REGISTER_F(RobotFixture, session_step_ode_1ms)->Apply(configure);
 BENCHMARK_REGISTER_F(RobotFixture, session_step_reference)->Apply(configure);
 BENCHMARK_REGISTER_F(RobotFixture, bare_ode_substep)->Apply(configure);
+BENCHMARK_REGISTER_F(RobotFixture, bare_ode_1ms)->Apply(configure);
 BENCHMARK_REGISTER_F(RobotFixture, bare_reference_substep)->Apply(configure);
 
 }  // namespace rds::bench
@@ -181,11 +188,14 @@ int main(int argc, char** argv) {
   return rds::bench::run_benchmarks(
       argc, argv,
       {
-          Comparison{"11.6 s program, ODE", "session_program_ode", ""},
-          Comparison{"11.6 s program, reference", "session_program_reference", ""},
-          Comparison{"GET_NEXT_STEP, ODE (12 ms = 12 substeps)", "session_step_ode", ""},
-          Comparison{"GET_NEXT_STEP, reference (12 ms = 12 substeps)", "session_step_reference", ""},
-          Comparison{"bare ODE step (1 ms)", "bare_ode_substep", ""},
-          Comparison{"bare reference step (1 ms)", "bare_reference_substep", ""},
+          Comparison{"11.6 s program, ODE, 0.25 ms", "session_program_ode", ""},
+          Comparison{"11.6 s program, ODE, 1 ms", "session_program_ode_1ms", ""},
+          Comparison{"11.6 s program, reference, 0.25 ms", "session_program_reference", ""},
+          Comparison{"GET_NEXT_STEP, ODE (12 ms = 48 × 0.25 ms)", "session_step_ode", ""},
+          Comparison{"GET_NEXT_STEP, ODE (12 ms = 12 × 1 ms)", "session_step_ode_1ms", ""},
+          Comparison{"GET_NEXT_STEP, reference (48 × 0.25 ms)", "session_step_reference", ""},
+          Comparison{"bare ODE step (0.25 ms)", "bare_ode_substep", ""},
+          Comparison{"bare ODE step (1 ms)", "bare_ode_1ms", ""},
+          Comparison{"bare reference step (0.25 ms)", "bare_reference_substep", ""},
       });
 }

@@ -212,9 +212,9 @@ void add_simulate_command(CLI::App& app) {
   sub->add_option("--payload-kg", a->payload_kg, "point mass at the TCP [kg] (default 0)");
   sub->add_option("--settle", a->settle_s,
                   "simulated time after the last target is commanded [s] (default 0.5)");
-  sub->add_option(
-      "--substep", a->substep_s,
-      "largest control + dynamics step [s] (default 0.001): each IPO cycle is split into equal substeps");
+  sub->add_option("--substep", a->substep_s,
+                  "largest control + dynamics step [s] (default 0.00025; 0.001 is 4x faster, less accurate: "
+                  "docs/rrs-services.md)");
   sub->add_flag("--velocity-feedforward,!--no-velocity-feedforward", a->feedforward,
                 "the command velocity into the position loop (default on, as industrial controllers run; "
                 "off: the paper's bare P-PI cascade, each axis trailing its command by q̇/K_PP)");

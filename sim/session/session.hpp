@@ -55,9 +55,9 @@ struct SessionOptions {
   PlannerSettings planner;       // IPO cycle, overrides, strict mode
   // [s] largest control + dynamics step: each IPO cycle is split into ceil(ipo_cycle / substep_max) equal
   // substeps; the position loop samples joints and fine command at each substep's start, and ODE steps once
-  // per substep. 1 ms keeps the simulated joints within 2e-4 rad (Puma 560) of a 0.1 ms run
-  // (docs/rrs-services.md, "Substep").
-  double substep_max = 1e-3;
+  // per substep. At 0.25 ms the simulated joints stay within 1e-4 rad (Puma) / 3e-4 rad (KR 16) of a 0.1 ms
+  // run while moving; 1 ms is 4× faster and 6× less accurate (docs/rrs-services.md, "Substep").
+  double substep_max = 2.5e-4;
   // [rad], every axis; 0 = per axis 2·q̇_max/K_PP, twice the lag of the P position loop at full speed
   // (without velocity feed-forward the axis trails its command by q̇/K_PP).
   double following_error_max = 0;

@@ -107,7 +107,7 @@ TEST_F(SessionTest, TheSimulatedArmFollowsWithTheLagOfThePositionLoop) {
   const VecX target = deg({-20, 40, -120, 30, 20, 10});
   std::vector<std::vector<StepOutput>> traces;
   for (const char* backend : {"reference", "ode", "ode"}) {
-    auto s = open(backend, false, traces.size() < 2 ? 2.5e-4 : 0.0);  // the last at the 1 ms default
+    auto s = open(backend, false, traces.size() < 2 ? 2.5e-4 : 1e-3);  // the last at the fast 1 ms
     ASSERT_TRUE(s);
     ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
     ASSERT_EQ(s->set_next_target(ptp(target)), RrsStatus::Ok);
@@ -130,7 +130,7 @@ TEST_F(SessionTest, TheSimulatedArmFollowsWithTheLagOfThePositionLoop) {
     traces.push_back(std::move(outs));
   }
   // [rad]: the two backends, same controller, same command, at 0.25 ms (measured 2.7e-4 apart along this fast
-  // move), and ODE at the 1 ms default substep against that reference (3.9e-4). (The reference's RK4 is the
+  // move), and ODE at the fast 1 ms substep against that reference (3.9e-4). (The reference's RK4 is the
   // step-sensitive one here: its sign-function Coulomb friction costs it 8.4e-4 rad at 1 ms.)
   auto apart = [&](int a, int b) {
     double worst = 0;
@@ -232,10 +232,10 @@ TEST_F(SessionTest, IdentificationKinematicsAndInterpolationTime) {
   EXPECT_NEAR(outs.back().elapsed_s, 0.004 * outs.size(), 1e-12);
   for (double bad : {0.0, -0.004, std::nan(""), HUGE_VAL})
     EXPECT_EQ(s->set_interpolation_time(bad), RrsStatus::InvalidArgument) << bad;
-  ASSERT_EQ(s->set_interpolation_time(0.0041), RrsStatus::Ok);  // five equal substeps of at most 1 ms
+  ASSERT_EQ(s->set_interpolation_time(0.0041), RrsStatus::Ok);  // 17 equal substeps of at most 0.25 ms
   Session::RcsParameter substep;
   ASSERT_EQ(s->get_rcs_data("substep_s", substep), RrsStatus::Ok);
-  EXPECT_DOUBLE_EQ(std::stod(substep.contents), 0.0041 / 5);
+  EXPECT_DOUBLE_EQ(std::stod(substep.contents), 0.0041 / 17);
 }
 
 TEST_F(SessionTest, ATcpWrenchIsHeldByTheDrives) {
