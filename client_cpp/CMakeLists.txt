@@ -1,5 +1,5 @@
 add_executable(rds cli/main.cpp cli/cli_util.cpp cli/commands_kinematics.cpp cli/commands_dynamics.cpp
                    cli/commands_swing.cpp cli/commands_design.cpp cli/commands_plan.cpp
-                   cli/svg_plot.cpp cli/commands_simulate.cpp)
+                   cli/svg_plot.cpp cli/sim_report.cpp cli/commands_simulate.cpp)
 target_link_libraries(rds PRIVATE rds_session CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(rds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -9,6 +9,7 @@
 
 #include "client_cpp/cli/cli_util.hpp"
 #include "client_cpp/cli/commands.hpp"
+#include "client_cpp/cli/sim_report.hpp"
 #include "sim/kinematics/forward_kinematics.hpp"
 #include "sim/rcs/program_json.hpp"
 #include "sim/session/session.hpp"
@@ -17,50 +18,10 @@ namespace rds::cli {
 namespace {
 
 struct Args {
-  std::string model, program, planner, dynamics = "ode", out;
+  std::string model, program, planner, dynamics = "ode", out, svg;
   double payload_kg = 0, settle_s = 0.5, substep_s = SessionOptions{}.substep_max;
   bool feedforward = true;
 };
-
-struct Summary {
-  VecX max_following_error, max_motor_torque;
-  double max_tcp_deviation = 0, cycle_time = 0;
-  uint64_t saturated = 0, at_limit = 0;
-  std::vector<Vec3> tcp_cmd, tcp_act;  // per IPO step [m]
-  explicit Summary(int n) : max_following_error(VecX::Zero(n)), max_motor_torque(VecX::Zero(n)) {}
-  void add(const StepOutput& o) {
-    max_following_error = max_following_error.cwiseMax(o.following_error.cwiseAbs());
-    max_motor_torque = max_motor_torque.cwiseMax(o.tau_motor.cwiseAbs());
-    max_tcp_deviation = std::max(max_tcp_deviation, (o.X_act.translation() - o.X_cmd.translation()).norm());
-    saturated |= o.torque_saturated;
-    at_limit |= o.at_limit;
-    tcp_cmd.push_back(o.X_cmd.translation());
-    tcp_act.push_back(o.X_act.translation());
-  }
-};
-
-double distance_to_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + u * ab)).norm();
-}
-
-// The largest distance from a simulated TCP position to the command path (the polyline through the
-// command positions), searched within ±window steps of the same instant — the part of the path the robot is
-// on, even where the path comes back near itself. Unlike the distance to the command at the same instant, a
-// robot that lags along its path does not count.
-double max_path_deviation(const std::vector<Vec3>& cmd, const std::vector<Vec3>& act, long window) {
-  double worst = 0;
-  const long n = static_cast<long>(cmd.size());
-  for (long j = 0; j < n; ++j) {
-    double nearest = (act[j] - cmd[j]).norm();
-    for (long i = std::max(0L, j - window); i < std::min(n - 1, j + window); ++i)
-      nearest = std::min(nearest, distance_to_segment(act[j], cmd[i], cmd[i + 1]));
-    worst = std::max(worst, nearest);
-  }
-  return worst;
-}
 
 void csv_header(std::ostream& csv, int n) {
   csv << "t";
@@ -78,9 +39,12 @@ void csv_row(std::ostream& csv, const StepOutput& o) {
       << rrs_status_name(o.status) << "\n";
 }
 
+constexpr double kPathWindowS = 2.0;  // [s] how far along the command path the nearest point is searched
+
 // One run of the program with `planner` ("": the program's own); the summary, `ok` false when it stopped.
 nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args& a,
-                             const std::string& planner, const std::string& csv_path, bool& ok) {
+                             const std::string& planner, const std::string& csv_path,
+                             const std::string& svg_path, bool& ok) {
   if (!planner.empty())
     for (MotionSpec& s : program.motions)
       s.speeds.planner = planner == "ramp" ? ProfileKind::Ramp : ProfileKind::Smooth;
@@ -106,7 +70,8 @@ nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args
     csv.precision(12);
     csv_header(csv, m->nq);
   }
-  Summary sum(m->nq);
+  SimTrace trace(*m);
+  double cycle_time = 0;
   size_t next = 0;
   ok = true;
   bool done = false;
@@ -132,28 +97,40 @@ nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args
       ok = false;
       break;
     }
-    sum.add(o);
+    trace.add(o);
     if (csv) csv_row(csv, o);
     if (st == RrsStatus::FinalStep && !done && !send()) {
       done = true;
-      sum.cycle_time = o.elapsed_s;
+      cycle_time = o.elapsed_s;
     }
     if (done) ++settled;  // then watch the robot settle on the last target
   }
   nlohmann::json messages = nlohmann::json::array();
   while (auto msg = s.get_message()) messages.push_back(message_json(*msg));
-  return {{"ok", ok},
-          {"dynamics", a.dynamics},
-          {"cycle_time_s", sum.cycle_time},
-          {"simulated_s", o.elapsed_s},
-          {"max_following_error", to_json(sum.max_following_error)},
-          {"max_tcp_deviation_m", sum.max_tcp_deviation},
-          {"max_path_deviation_m",
-           max_path_deviation(sum.tcp_cmd, sum.tcp_act, std::lround(2.0 / program.settings.ipo_cycle))},
-          {"max_motor_torque", to_json(sum.max_motor_torque)},
-          {"saturated_axes", axis_names(*m, sum.saturated)},
-          {"axes_at_limit", axis_names(*m, sum.at_limit)},
-          {"messages", messages}};
+  const std::vector<double> path = trace.path_deviation(kPathWindowS);
+  nlohmann::json out = {
+      {"ok", ok},
+      {"dynamics", a.dynamics},
+      {"cycle_time_s", cycle_time},
+      {"simulated_s", o.elapsed_s},
+      {"max_following_error", to_json(trace.max_following_error())},
+      {"max_tcp_deviation_m", trace.max_tcp_deviation()},
+      {"max_path_deviation_m", path.empty() ? 0.0 : *std::max_element(path.begin(), path.end())},
+      {"max_motor_torque", to_json(trace.max_motor_torque())},
+      {"saturated_axes", axis_names(*m, trace.saturated())},
+      {"axes_at_limit", axis_names(*m, trace.at_limit())},
+      {"messages", messages}};
+  if (!svg_path.empty()) {
+    std::ofstream svg(svg_path);
+    if (!svg) throw UsageError("--svg: cannot write " + svg_path);
+    const std::string file = a.program.substr(a.program.rfind('/') + 1);
+    svg << trace.svg(m->name + ": " + file + " (" + (planner.empty() ? "the program's planner" : planner) +
+                         " planner, " + a.dynamics + ")",
+                     kPathWindowS);
+    if (!svg) throw std::runtime_error("--svg: writing " + svg_path + " failed");
+    out["plot"] = svg_path;
+  }
+  return out;
 }
 
 // "trace.csv" → "trace_smooth.csv" (both planners in one call).
@@ -172,7 +149,7 @@ void run_simulate(const Args& a) {
   if (!(a.substep_s > 0) || a.substep_s > 0.1) throw UsageError("--substep: must be in (0, 0.1] s");
   bool ok = true;
   if (a.planner != "both") {
-    print_json(simulate_once(m, *loaded, a, a.planner, a.out, ok));
+    print_json(simulate_once(m, *loaded, a, a.planner, a.out, a.svg, ok));
     if (!ok) throw std::runtime_error("simulate: the program stopped (see messages)");
     return;
   }
@@ -181,8 +158,8 @@ void run_simulate(const Args& a) {
   const char* planners[2] = {"smooth", "ramp"};
   bool all_ok = true;
   for (int k = 0; k < 2; ++k) {
-    runs[k] =
-        simulate_once(m, *loaded, a, planners[k], a.out.empty() ? "" : with_suffix(a.out, planners[k]), ok);
+    runs[k] = simulate_once(m, *loaded, a, planners[k], a.out.empty() ? "" : with_suffix(a.out, planners[k]),
+                            a.svg.empty() ? "" : with_suffix(a.svg, planners[k]), ok);
     all_ok &= ok;
   }
   nlohmann::json out = {{"planner", {"smooth", "ramp"}}};
@@ -218,6 +195,9 @@ void add_simulate_command(CLI::App& app) {
   sub->add_flag("--velocity-feedforward,!--no-velocity-feedforward", a->feedforward,
                 "the command velocity into the position loop (default on, as industrial controllers run; "
                 "off: the paper's bare P-PI cascade, each axis trailing its command by q̇/K_PP)");
+  sub->add_option("--svg", a->svg,
+                  "plot: TCP path command vs simulated, distance from the path, following errors, motor "
+                  "torques over their limits (both planners: FILE_smooth.svg, FILE_ramp.svg)");
   sub->add_option(
       "--out", a->out,
       "CSV per IPO step: t, q_cmd, q_act, qd_act, tau_motor per axis, tcp_cmd_x/y/z, tcp_act_x/y/z, status");

@@ -369,9 +369,16 @@ TEST(Cli, SimulateAProgram) {
   EXPECT_EQ(header.rfind("t,q_cmd1,", 0), 0u);
   EXPECT_NE(header.find(",tau_motor6,tcp_cmd_x,tcp_cmd_y,tcp_cmd_z,tcp_act_x,tcp_act_y,tcp_act_z,status"),
             std::string::npos);
-  const CliRun both = rds("simulate " + kPuma + prog + " --planner both --out " + stem + ".csv");
+  const CliRun both =
+      rds("simulate " + kPuma + prog + " --planner both --out " + stem + ".csv --svg " + stem + ".svg");
   ASSERT_EQ(both.exit_code, 0) << both.err;
   const auto jb = both.json();
+  for (const char* planner : {"_smooth.svg", "_ramp.svg"}) {  // the plots, one per planner
+    const std::string svg = slurp(stem + planner);
+    EXPECT_EQ(svg.rfind("<svg", 0), 0u) << planner;
+    EXPECT_NE(svg.find("distance of the simulated TCP from the command path"), std::string::npos);
+    std::remove((stem + planner).c_str());
+  }
   EXPECT_EQ(jb["planner"], nlohmann::json({"smooth", "ramp"}));
   EXPECT_EQ(jb["cycle_time_s"][0], j["cycle_time_s"]);  // the smooth column is the program's own run
   EXPECT_LT(jb["cycle_time_s"][1].get<double>(), jb["cycle_time_s"][0].get<double>());
