@@ -43,6 +43,15 @@ enum class TargetType : int {
   CircVia = 3,    // this call's position is the next CIRC's auxiliary point; the type before stays selected
 };
 
+// SELECT_FLYBY_CRITERIA / SET_FLYBY_CRITERIA_PARAMETER / CANCEL_FLYBY_CRITERIA: KUKA's approximation criteria
+// (RDS's numbers). One Cartesian criterion is in force at a time (for LIN/CIRC), C_PTP beside it (for PTP).
+enum class FlybyCriterion : int {
+  Distance = 1,     // C_DIS [m], default 0.01
+  Velocity = 2,     // C_VEL, fraction of the programmed path speed, default 0.5
+  Orientation = 3,  // C_ORI [rad], default 10°
+  Ptp = 4,          // C_PTP, fraction of each axis's half distance, default 0.5
+};
+
 // SELECT_POINT_ACCURACY: when a motion that ends with an exact stop (no fly-by) counts as done.
 enum class PointAccuracy : int {
   Ipo = 0,     // when the command reaches the target (the interpolator's end; the default)
@@ -82,7 +91,9 @@ struct StepOutput {
 
 class Session {
  public:
-  // INITIALIZE: the controller's gains come from the model file (its gains or design choices).
+  // INITIALIZE: the controller's gains come from the model file (its gains or design choices). The session
+  // object is the handle; its versions are rrs_version (the RRS interface: RRS-I) and robot_stamp().software.
+  static constexpr int rrs_version = 1;
   static Expected<std::unique_ptr<Session>> initialize(RobotModelPtr model, const SessionOptions& options);
 
   RrsStatus set_initial_position(const VecX& q);        // at rest; restarts the program clock and a
@@ -103,8 +114,13 @@ class Session {
   RrsStatus set_joint_jerks(const VecX& fractions);          // SET_JOINT_JERKS (smooth planner)
   RrsStatus set_override_speed(double fraction);             // SET_OVERRIDE_SPEED, for motions planned next
   RrsStatus select_flyby_mode(bool on);                      // SELECT_FLYBY_MODE
-  RrsStatus set_flyby_criterion(const Approx& criterion);    // SELECT_FLYBY_CRITERIA + its parameter
-  RrsStatus cancel_flyby_criteria();                         // CANCEL_FLYBY_CRITERIA
+  RrsStatus set_flyby_criteria_parameter(FlybyCriterion c, double value);  // SET_FLYBY_CRITERIA_PARAMETER
+  RrsStatus select_flyby_criteria(
+      FlybyCriterion c);  // SELECT_FLYBY_CRITERIA (a Cartesian one replaces the last)
+  RrsStatus cancel_flyby_criteria(FlybyCriterion c);  // CANCEL_FLYBY_CRITERIA of one
+  RrsStatus cancel_flyby_criteria();                  // ... of all
+  // The three above in one call: the criteria given in `criterion` get its values and are selected.
+  RrsStatus set_flyby_criterion(const Approx& criterion);
   RrsStatus select_target_type(TargetType type, const Target& position = {});  // SELECT_TARGET_TYPE
   // SELECT_POINT_ACCURACY / SET_POINT_ACCURACY_PARAMETER (window [rad], (0, 0.1]). A stop that does not get
   // inside its window within settle_timeout_s goes on with warning 106.
@@ -205,7 +221,10 @@ class Session {
   JointCommand fine_;  // the position loop's set-point (a member: GET_NEXT_STEP allocates nothing for it)
   MotionSpec modal_;   // what SET_NEXT_TARGET(id, target) builds on
   bool flyby_on_ = false;
-  Approx criterion_;
+  double flyby_value_[5] = {0, 0.01, 0.5, 10 * kDegToRad, 0.5};  // by FlybyCriterion
+  std::optional<FlybyCriterion> cartesian_criterion_;            // selected for LIN/CIRC
+  bool ptp_criterion_ = false;                                   // C_PTP selected for PTP
+  Approx selected_criteria() const;
   std::optional<Target> circ_via_;  // the first of a CIRC's two targets
   TargetType target_type_ = TargetType::AsGiven;
   PointAccuracy accuracy_ = PointAccuracy::Ipo;

@@ -159,7 +159,7 @@ RrsStatus Session::set_payload(const Payload& payload) {
 
 Session::RobotStamp Session::robot_stamp() const {
   return {model_->name, "RDS virtual controller (RCS interpolator, P-PI-PT1 cascade)",
-          "rds 0.2 (rds-program/1, rds-model/1), dynamics " + options_.dynamics};
+          "rds 0.3 (RRS-I, rds-program/1, rds-model/1), dynamics " + options_.dynamics};
 }
 
 RrsStatus Session::forward_kinematic(const VecX& q, Iso3& X_WT, int& status, int& turn) {

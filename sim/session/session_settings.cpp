@@ -1,6 +1,7 @@
 // The modal services of a session: what SET_NEXT_TARGET(id, target) builds its motion from (motion and target
 // type, speeds, planner, fly-by), and the point accuracy of exact stops. Each checks its arguments the way a
 // program's fields are checked (sim/rcs/validate_motion) and changes nothing when they are wrong.
+#include <algorithm>
 #include <cmath>
 
 #include "sim/kinematics/forward_kinematics.hpp"
@@ -103,25 +104,96 @@ RrsStatus Session::select_flyby_mode(bool on) {
   return RrsStatus::Ok;
 }
 
-RrsStatus Session::set_flyby_criterion(const Approx& c) {
-  if (auto bad = wrong_state("SELECT_FLYBY_CRITERIA", Needs::Session)) return *bad;
-  MotionSpec probe = modal_;  // checked like a program's approx (one criterion, its range)
-  probe.type = c.ptp_fraction ? MotionType::Ptp : MotionType::Lin;
+namespace {
+
+bool known(FlybyCriterion c) {
+  return static_cast<int>(c) >= 1 && static_cast<int>(c) <= 4;
+}
+
+Approx criterion_only(FlybyCriterion c, double v) {
+  switch (c) {
+    case FlybyCriterion::Distance:
+      return Approx::distance(v);
+    case FlybyCriterion::Velocity:
+      return Approx::velocity(v);
+    case FlybyCriterion::Orientation:
+      return Approx::orientation(v);
+    case FlybyCriterion::Ptp:
+      break;
+  }
+  return Approx::ptp(v);
+}
+
+constexpr const char* kCriteria = "1 (C_DIS), 2 (C_VEL), 3 (C_ORI) or 4 (C_PTP)";
+
+}  // namespace
+
+Approx Session::selected_criteria() const {
+  Approx a;
+  if (cartesian_criterion_)
+    a = criterion_only(*cartesian_criterion_, flyby_value_[static_cast<int>(*cartesian_criterion_)]);
+  if (ptp_criterion_) a.ptp_fraction = flyby_value_[static_cast<int>(FlybyCriterion::Ptp)];
+  return a;
+}
+
+RrsStatus Session::set_flyby_criteria_parameter(FlybyCriterion c, double value) {
+  if (auto bad = wrong_state("SET_FLYBY_CRITERIA_PARAMETER", Needs::Session)) return *bad;
+  if (!known(c))
+    return fail(RrsStatus::InvalidArgument, std::string("SET_FLYBY_CRITERIA_PARAMETER: ") + kCriteria);
+  MotionSpec probe = modal_;  // checked like a program's approx (its range)
+  probe.type = c == FlybyCriterion::Ptp ? MotionType::Ptp : MotionType::Lin;
   probe.target.q = model_->home;
-  probe.approx = c;
-  if (!c.any()) return fail(RrsStatus::InvalidArgument, "SELECT_FLYBY_CRITERIA: no criterion given");
+  probe.approx = criterion_only(c, value);
   if (auto bad = validate_motion(*model_, probe))
-    return fail(RrsStatus::InvalidArgument, "SELECT_FLYBY_CRITERIA: " + bad->text());
-  if (c.ptp_fraction)
-    criterion_.ptp_fraction = c.ptp_fraction;
+    return fail(RrsStatus::InvalidArgument, "SET_FLYBY_CRITERIA_PARAMETER: " + bad->text());
+  flyby_value_[static_cast<int>(c)] = value;
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::select_flyby_criteria(FlybyCriterion c) {
+  if (auto bad = wrong_state("SELECT_FLYBY_CRITERIA", Needs::Session)) return *bad;
+  if (!known(c)) return fail(RrsStatus::InvalidArgument, std::string("SELECT_FLYBY_CRITERIA: ") + kCriteria);
+  if (c == FlybyCriterion::Ptp)
+    ptp_criterion_ = true;
   else
-    criterion_ = Approx{c.dis_m, c.vel_fraction, c.ori_rad, criterion_.ptp_fraction};
+    cartesian_criterion_ = c;
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::cancel_flyby_criteria(FlybyCriterion c) {
+  if (auto bad = wrong_state("CANCEL_FLYBY_CRITERIA", Needs::Session)) return *bad;
+  if (!known(c)) return fail(RrsStatus::InvalidArgument, std::string("CANCEL_FLYBY_CRITERIA: ") + kCriteria);
+  if (c == FlybyCriterion::Ptp)
+    ptp_criterion_ = false;
+  else if (cartesian_criterion_ == c)
+    cartesian_criterion_.reset();
   return RrsStatus::Ok;
 }
 
 RrsStatus Session::cancel_flyby_criteria() {
   if (auto bad = wrong_state("CANCEL_FLYBY_CRITERIA", Needs::Session)) return *bad;
-  criterion_ = {};
+  cartesian_criterion_.reset();
+  ptp_criterion_ = false;
+  return RrsStatus::Ok;
+}
+
+RrsStatus Session::set_flyby_criterion(const Approx& c) {
+  if (auto bad = wrong_state("SELECT_FLYBY_CRITERIA", Needs::Session)) return *bad;
+  if (!c.any()) return fail(RrsStatus::InvalidArgument, "SELECT_FLYBY_CRITERIA: no criterion given");
+  const std::pair<FlybyCriterion, std::optional<double>> given[] = {
+      {FlybyCriterion::Distance, c.dis_m},
+      {FlybyCriterion::Velocity, c.vel_fraction},
+      {FlybyCriterion::Orientation, c.ori_rad},
+      {FlybyCriterion::Ptp, c.ptp_fraction}};
+  const double before[5] = {flyby_value_[0], flyby_value_[1], flyby_value_[2], flyby_value_[3],
+                            flyby_value_[4]};
+  for (const auto& [which, value] : given)
+    if (value && set_flyby_criteria_parameter(which, *value) != RrsStatus::Ok) {
+      std::copy(before, before + 5, flyby_value_);  // all or nothing
+      return RrsStatus::InvalidArgument;
+    }
+  for (const auto& [which, value] : given)
+    if (value) select_flyby_criteria(which);
   return RrsStatus::Ok;
 }
 
@@ -194,10 +266,11 @@ RrsStatus Session::set_next_target(int target_id, const Target& given) {
   circ_via_.reset();  // refused or not, the next CIRC starts with its auxiliary point again
   m.approx = {};
   if (flyby_on_) {  // the criterion that fits the motion type: C_PTP for PTP, the Cartesian one otherwise
+    const Approx selected = selected_criteria();
     if (m.type == MotionType::Ptp)
-      m.approx.ptp_fraction = criterion_.ptp_fraction;
+      m.approx.ptp_fraction = selected.ptp_fraction;
     else
-      m.approx = Approx{criterion_.dis_m, criterion_.vel_fraction, criterion_.ori_rad, std::nullopt};
+      m.approx = Approx{selected.dis_m, selected.vel_fraction, selected.ori_rad, std::nullopt};
   }
   return set_next_target(m);
 }

@@ -109,6 +109,31 @@ TEST_P(Findings, APayloadIncreasesTheOvershootAtTheEndOfACirc) {
   for (size_t k = 1; k < past.size(); ++k) EXPECT_GT(past[k], past[k - 1]) << a.payloads_kg[k] << " kg";
 }
 
+TEST_P(Findings, CycleTimesOfSmoothAndRampAreTheProfiles) {
+  // A1 alone by 90° on the simulated arm: the final step comes when the command ends, after the profile's
+  // closed-form duration in whole IPO cycles — smooth D/V + V/A + A/J, ramp D/V + V/A (V and A reached).
+  const JointLimits& l = m->limits[0];
+  const double D = 90 * kDegToRad, V = l.qd_max, A = l.qdd_max, J = l.qddd_max;
+  ASSERT_GE(D, V * V / A + V * A / J);    // the regime of the closed forms
+  ASSERT_GE(V * (1 + 1e-12), A * A / J);  // (the KR 16 sits on the boundary: A reached just in time)
+  const double ipo = PlannerSettings{}.ipo_cycle;
+  for (const ProfileKind kind : {ProfileKind::Smooth, ProfileKind::Ramp}) {
+    auto s = open(0);
+    ASSERT_TRUE(s);
+    MotionSpec ptp;
+    ptp.target.q = q0 + deg({q0[0] > 0 ? -90.0 : 90.0, 0, 0, 0, 0, 0});
+    ptp.speeds.planner = kind;
+    ASSERT_EQ(s->set_next_target(ptp), RrsStatus::Ok);
+    StepOutput out;
+    RrsStatus st = RrsStatus::Ok;
+    for (int k = 0; k < 1000 && st == RrsStatus::Ok; ++k) st = s->get_next_step(out);
+    ASSERT_EQ(st, RrsStatus::FinalStep);
+    const double T = D / V + V / A + (kind == ProfileKind::Smooth ? A / J : 0.0);
+    EXPECT_NEAR(out.elapsed_s, std::ceil(T / ipo - 1e-9) * ipo, 1e-12) << (kind == ProfileKind::Smooth);
+    EXPECT_GT(out.following_error.cwiseAbs().maxCoeff(), 0.0);  // the arm is really simulated
+  }
+}
+
 // The Puma's rated load is 2.5 kg (at twice that its drives saturate and it lags instead), the KR 16's 16 kg.
 INSTANTIATE_TEST_SUITE_P(
     Arms, Findings,

@@ -56,6 +56,10 @@ std::vector<Call> all_services(const VecX& q, const Iso3& X) {
       {"SET_OVERRIDE_SPEED", [](Session& s) { return s.set_override_speed(0.5); }},
       {"SELECT_FLYBY_MODE", [](Session& s) { return s.select_flyby_mode(true); }},
       {"SELECT_FLYBY_CRITERIA", [](Session& s) { return s.set_flyby_criterion(Approx::distance(0.01)); }},
+      {"SET_FLYBY_CRITERIA_PARAMETER",
+       [](Session& s) { return s.set_flyby_criteria_parameter(FlybyCriterion::Velocity, 0.3); }},
+      {"SELECT_FLYBY_CRITERIA", [](Session& s) { return s.select_flyby_criteria(FlybyCriterion::Ptp); }},
+      {"CANCEL_FLYBY_CRITERIA", [](Session& s) { return s.cancel_flyby_criteria(FlybyCriterion::Ptp); }},
       {"CANCEL_FLYBY_CRITERIA", [](Session& s) { return s.cancel_flyby_criteria(); }},
       {"SELECT_POINT_ACCURACY", [](Session& s) { return s.select_point_accuracy(PointAccuracy::Fine); }},
       {"SET_POINT_ACCURACY_PARAMETER",
@@ -172,7 +176,16 @@ TEST_F(SessionTest, BadArgumentsOfEveryKindChangeNothing) {
       {"SET_JOINT_ACCELERATIONS", [&](Session& s) { return s.set_joint_accelerations(q_nan * 0); }},
       {"SET_JOINT_JERKS", [](Session& s) { return s.set_joint_jerks(VecX::Constant(6, 1.01)); }},
       {"SET_OVERRIDE_SPEED", [](Session& s) { return s.set_override_speed(kNan); }},
-      {"SELECT_FLYBY_CRITERIA", [](Session& s) { return s.set_flyby_criterion(Approx::velocity(kInf)); }},
+      {"SET_FLYBY_CRITERIA_PARAMETER",
+       [](Session& s) { return s.set_flyby_criterion(Approx::velocity(kInf)); }},
+      {"SET_FLYBY_CRITERIA_PARAMETER",
+       [](Session& s) { return s.set_flyby_criteria_parameter(FlybyCriterion::Distance, -1); }},
+      {"SET_FLYBY_CRITERIA_PARAMETER",
+       [](Session& s) { return s.set_flyby_criteria_parameter(static_cast<FlybyCriterion>(0), 1); }},
+      {"SELECT_FLYBY_CRITERIA",
+       [](Session& s) { return s.select_flyby_criteria(static_cast<FlybyCriterion>(5)); }},
+      {"CANCEL_FLYBY_CRITERIA",
+       [](Session& s) { return s.cancel_flyby_criteria(static_cast<FlybyCriterion>(-2)); }},
       {"SELECT_POINT_ACCURACY",
        [](Session& s) { return s.select_point_accuracy(static_cast<PointAccuracy>(3)); }},
       {"SET_POINT_ACCURACY_PARAMETER",
@@ -317,6 +330,48 @@ TEST_F(SessionTest, TheTargetTypeSelectsWhatATargetMeans) {
   ASSERT_EQ(arcs[0].size(), arcs[1].size());
   ASSERT_GT(arcs[0].size(), 10u);
   for (size_t k = 0; k < arcs[0].size(); ++k) EXPECT_EQ(arcs[0][k].q_cmd, arcs[1][k].q_cmd) << k;
+}
+
+TEST_F(SessionTest, FlybyCriteriaByNumberAsRrsSelectsThem) {
+  // Two LINs around a corner with C_DIS 15 mm, given the RRS way (parameter, select) and in one call: the
+  // same samples; a rejected value changes nothing; cancelled, the corner is an exact stop (longer).
+  const Iso3 A = shifted(Vec3(0, 0.12, 0)), B = shifted(Vec3(-0.1, 0.12, 0));
+  auto corner = [&](const std::function<void(Session&)>& criteria) {
+    auto s = open("none");
+    EXPECT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
+    EXPECT_EQ(s->select_motion_type(MotionType::Lin), RrsStatus::Ok);
+    EXPECT_EQ(s->select_flyby_mode(true), RrsStatus::Ok);
+    criteria(*s);
+    EXPECT_EQ(s->set_next_target(1, Target{std::nullopt, A, {}, {}}), RrsStatus::Ok);
+    EXPECT_EQ(s->set_next_target(2, Target{std::nullopt, B, {}, {}}), RrsStatus::Ok);
+    EXPECT_EQ(s->finish_program(), RrsStatus::Ok);
+    return run(*s);
+  };
+  const auto rrs = corner([](Session& s) {
+    EXPECT_EQ(s.set_flyby_criteria_parameter(FlybyCriterion::Distance, 0.015), RrsStatus::Ok);
+    EXPECT_EQ(s.select_flyby_criteria(FlybyCriterion::Velocity), RrsStatus::Ok);
+    EXPECT_EQ(s.select_flyby_criteria(FlybyCriterion::Distance), RrsStatus::Ok);  // replaces C_VEL
+  });
+  const auto one_call = corner([](Session& s) {
+    EXPECT_EQ(s.set_flyby_criterion(Approx{0.015, 2.0, std::nullopt, std::nullopt}),
+              RrsStatus::InvalidArgument);  // C_VEL 200 %: neither value is taken
+    EXPECT_EQ(s.set_flyby_criterion(Approx::distance(0.015)), RrsStatus::Ok);
+  });
+  const auto cancelled = corner([](Session& s) {
+    EXPECT_EQ(s.set_flyby_criterion(Approx::distance(0.015)), RrsStatus::Ok);
+    EXPECT_EQ(s.cancel_flyby_criteria(FlybyCriterion::Distance), RrsStatus::Ok);
+  });
+  Program p;
+  p.q_start = q0;
+  p.motions = {lin(A, Approx::distance(0.015)), lin(B)};
+  const PlanResult planned = plan_program(m, p);
+  ASSERT_EQ(rrs.size() + 1, planned.samples.size());
+  ASSERT_EQ(one_call.size(), rrs.size());
+  for (size_t k = 0; k < rrs.size(); ++k) {
+    EXPECT_EQ(rrs[k].q_cmd, planned.samples[k + 1].q) << k;
+    EXPECT_EQ(one_call[k].q_cmd, rrs[k].q_cmd) << k;
+  }
+  EXPECT_GT(cancelled.size(), rrs.size() + 5);  // the exact stop costs cycles
 }
 
 class PointAccuracyTest : public SessionTest {
