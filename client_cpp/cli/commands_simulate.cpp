@@ -18,7 +18,7 @@ namespace rds::cli {
 namespace {
 
 struct Args {
-  std::string model, program, planner, dynamics = "ode", out, svg;
+  std::string model, program, planner, dynamics = "ode", out, svg, accuracy = "ipo";
   double payload_kg = 0, settle_s = 0.5, substep_s = SessionOptions{}.substep_max;
   bool feedforward = true;
 };
@@ -62,6 +62,10 @@ nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args
     p.com = m->tool.translation();
     if (s.set_payload(p) != RrsStatus::Ok) throw UsageError("--payload-kg: " + s.get_message()->text);
   }
+  const PointAccuracy accuracy = a.accuracy == "fine"     ? PointAccuracy::Fine
+                                 : a.accuracy == "coarse" ? PointAccuracy::Coarse
+                                                          : PointAccuracy::Ipo;
+  if (s.select_point_accuracy(accuracy) != RrsStatus::Ok) throw UsageError(s.get_message()->text);
   if (s.set_initial_position(program.q_start) != RrsStatus::Ok) throw UsageError(s.get_message()->text);
   std::ofstream csv;
   if (!csv_path.empty()) {
@@ -195,6 +199,10 @@ void add_simulate_command(CLI::App& app) {
   sub->add_flag("--velocity-feedforward,!--no-velocity-feedforward", a->feedforward,
                 "the command velocity into the position loop (default on, as industrial controllers run; "
                 "off: the paper's bare P-PI cascade, each axis trailing its command by q̇/K_PP)");
+  sub->add_option("--point-accuracy", a->accuracy,
+                  "when an exact stop is done: ipo (the command arrives; default), coarse or fine (the axes "
+                  "also within 1e-3 / 1e-4 rad: the settling counts in the cycle time)")
+      ->check(CLI::IsMember({"ipo", "coarse", "fine"}));
   sub->add_option("--svg", a->svg,
                   "plot: TCP path command vs simulated, distance from the path, following errors, motor "
                   "torques over their limits (both planners: FILE_smooth.svg, FILE_ramp.svg)");

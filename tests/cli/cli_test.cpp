@@ -363,6 +363,11 @@ TEST(Cli, SimulateAProgram) {
   ASSERT_EQ(bare.exit_code, 0) << bare.err;
   EXPECT_GT(bare.json()["max_tcp_deviation_m"].get<double>(), 2 * j["max_tcp_deviation_m"].get<double>());
   EXPECT_EQ(rds("simulate " + kPuma + prog + " --substep 0").exit_code, 2);
+  // Exact stops that wait for the axes take longer; the program's motion times are the same.
+  const CliRun fine = rds("simulate " + kPuma + prog + " --point-accuracy fine");
+  ASSERT_EQ(fine.exit_code, 0) << fine.err;
+  EXPECT_GT(fine.json()["cycle_time_s"].get<double>(), j["cycle_time_s"].get<double>());
+  EXPECT_EQ(rds("simulate " + kPuma + prog + " --point-accuracy exact").exit_code, 2);
   std::ifstream in(stem + "_a.csv");
   std::string header;
   std::getline(in, header);

@@ -52,7 +52,7 @@ TEST(Ptp, OverridesScaleTheLimits) {
   VecX a = m->home, b = m->home;
   b[0] += 2.0;  // long A1 move: the velocity limit dominates, T ≈ D/V
   const double full = PtpMotion(*m, a, b, ProfileKind::Ramp).duration();
-  const double half = PtpMotion(*m, a, b, ProfileKind::Ramp, {0.5, 1.0}).duration();
+  const double half = PtpMotion(*m, a, b, ProfileKind::Ramp, {.velocity = 0.5}).duration();
   const double V = m->limits[0].qd_max, A = m->limits[0].qdd_max;
   EXPECT_NEAR(full, 2.0 / V + V / A, 1e-12);
   EXPECT_NEAR(half, 2.0 / (0.5 * V) + 0.5 * V / A, 1e-12);
