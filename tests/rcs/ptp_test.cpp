@@ -36,7 +36,9 @@ TEST(Ptp, AxesStartAndStopTogetherWithinTheirOwnLimits) {
         if (s > 0 && s < steps) {
           // Every axis that has to move is still moving: none finishes before the others.
           for (int k = 0; k < 6; ++k)
-            if (std::fabs(b[k] - a[k]) > 1e-9) EXPECT_NE(c.qd[k], 0.0) << "axis " << k << " at s = " << s;
+            if (std::fabs(b[k] - a[k]) > 1e-9) {
+              EXPECT_NE(c.qd[k], 0.0) << "axis " << k << " at s = " << s;
+            }
         }
       }
       ptp.sample(ptp.duration(), c);
@@ -52,7 +54,9 @@ TEST(Ptp, OverridesScaleTheLimits) {
   VecX a = m->home, b = m->home;
   b[0] += 2.0;  // long A1 move: the velocity limit dominates, T ≈ D/V
   const double full = PtpMotion(*m, a, b, ProfileKind::Ramp).duration();
-  const double half = PtpMotion(*m, a, b, ProfileKind::Ramp, {.velocity = 0.5}).duration();
+  PtpOverrides half_speed;
+  half_speed.velocity = 0.5;
+  const double half = PtpMotion(*m, a, b, ProfileKind::Ramp, half_speed).duration();
   const double V = m->limits[0].qd_max, A = m->limits[0].qdd_max;
   EXPECT_NEAR(full, 2.0 / V + V / A, 1e-12);
   EXPECT_NEAR(half, 2.0 / (0.5 * V) + 0.5 * V / A, 1e-12);
