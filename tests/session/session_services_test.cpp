@@ -380,7 +380,7 @@ class PointAccuracyTest : public SessionTest {
   // `start_error`: the following error (largest axis) when the second motion's first sample is taken.
   double exact_stop_cycle(const std::string& dynamics, PointAccuracy accuracy, double window,
                           double* start_error, int* warnings) {
-    auto s = open(dynamics);
+    auto s = open(dynamics, true);  // with velocity feed-forward, as the session runs by default
     EXPECT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
     EXPECT_EQ(s->select_point_accuracy(accuracy), RrsStatus::Ok);
     if (accuracy != PointAccuracy::Ipo)
