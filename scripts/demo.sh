@@ -11,7 +11,7 @@ pose=${1:-qn}
 mkdir -p build/demo
 echo "== rds simulate --model models/puma560.json --program models/programs/puma_corner.json --planner both"
 echo "   (the program on the virtual controller: cascade control + ODE dynamics; [smooth, ramp];"
-echo "    traces and plots build/demo/sim_{smooth,ramp}.{csv,svg})"
+echo "    traces and plots build/demo/sim_{smooth,ramp}.{csv,svg}, the two compared: build/demo/sim.svg)"
 build/release/bin/rds simulate --model models/puma560.json --program models/programs/puma_corner.json \
   --planner both --out build/demo/sim.csv --svg build/demo/sim.svg
 echo "== rds plan --model models/puma560.json --program models/programs/puma_corner.json (smooth, then ramp)"

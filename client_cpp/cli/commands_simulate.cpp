@@ -44,7 +44,7 @@ constexpr double kPathWindowS = 2.0;  // [s] how far along the command path the 
 // One run of the program with `planner` ("": the program's own); the summary, `ok` false when it stopped.
 nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args& a,
                              const std::string& planner, const std::string& csv_path,
-                             const std::string& svg_path, bool& ok) {
+                             const std::string& svg_path, SimTrace& trace, bool& ok) {
   if (!planner.empty())
     for (MotionSpec& s : program.motions)
       s.speeds.planner = planner == "ramp" ? ProfileKind::Ramp : ProfileKind::Smooth;
@@ -74,7 +74,6 @@ nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args
     csv.precision(12);
     csv_header(csv, m->nq);
   }
-  SimTrace trace(*m);
   double cycle_time = 0;
   size_t next = 0;
   ok = true;
@@ -153,21 +152,32 @@ void run_simulate(const Args& a) {
   if (!(a.substep_s > 0) || a.substep_s > 0.1) throw UsageError("--substep: must be in (0, 0.1] s");
   bool ok = true;
   if (a.planner != "both") {
-    print_json(simulate_once(m, *loaded, a, a.planner, a.out, a.svg, ok));
+    SimTrace trace(*m);
+    print_json(simulate_once(m, *loaded, a, a.planner, a.out, a.svg, trace, ok));
     if (!ok) throw std::runtime_error("simulate: the program stopped (see messages)");
     return;
   }
   // Side by side: every summary field as [smooth, ramp].
   nlohmann::json runs[2];
   const char* planners[2] = {"smooth", "ramp"};
+  SimTrace traces[2] = {SimTrace(*m), SimTrace(*m)};
   bool all_ok = true;
   for (int k = 0; k < 2; ++k) {
     runs[k] = simulate_once(m, *loaded, a, planners[k], a.out.empty() ? "" : with_suffix(a.out, planners[k]),
-                            a.svg.empty() ? "" : with_suffix(a.svg, planners[k]), ok);
+                            a.svg.empty() ? "" : with_suffix(a.svg, planners[k]), traces[k], ok);
     all_ok &= ok;
   }
   nlohmann::json out = {{"planner", {"smooth", "ramp"}}};
   for (auto it = runs[0].begin(); it != runs[0].end(); ++it) out[it.key()] = {it.value(), runs[1][it.key()]};
+  if (!a.svg.empty()) {  // and the two in one figure, under the name given
+    std::ofstream svg(a.svg);
+    if (!svg) throw UsageError("--svg: cannot write " + a.svg);
+    svg << SimTrace::svg_compare(m->name + ": " + a.program.substr(a.program.rfind('/') + 1) +
+                                     ", smooth vs ramp planner (" + a.dynamics + ")",
+                                 traces[0], "smooth", traces[1], "ramp", kPathWindowS);
+    if (!svg) throw std::runtime_error("--svg: writing " + a.svg + " failed");
+    out["comparison_plot"] = a.svg;
+  }
   // One line per field, so the two columns can be read against each other (still valid JSON).
   std::string text = "{";
   for (auto it = out.begin(); it != out.end(); ++it)
@@ -205,7 +215,8 @@ void add_simulate_command(CLI::App& app) {
       ->check(CLI::IsMember({"ipo", "coarse", "fine"}));
   sub->add_option("--svg", a->svg,
                   "plot: TCP path command vs simulated, distance from the path, following errors, motor "
-                  "torques over their limits (both planners: FILE_smooth.svg, FILE_ramp.svg)");
+                  "torques over their limits (both planners: FILE_smooth.svg, FILE_ramp.svg, and FILE the "
+                  "two compared)");
   sub->add_option(
       "--out", a->out,
       "CSV per IPO step: t, q_cmd, q_act, qd_act, tau_motor per axis, tcp_cmd_x/y/z, tcp_act_x/y/z, status");

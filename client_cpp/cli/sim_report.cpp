@@ -92,4 +92,35 @@ std::string SimTrace::svg(const std::string& title, double window_s) const {
   return svg_figure(title, panels);
 }
 
+std::string SimTrace::svg_compare(const std::string& title, const SimTrace& a, const std::string& label_a,
+                                  const SimTrace& b, const std::string& label_b, double window_s) {
+  // The command path of the first run (the second's differs only inside its fly-by zones).
+  PlotSeries top_cmd{"command (" + label_a + ")", {}, {}, "#7f7f7f", true}, side_cmd = top_cmd;
+  for (const Vec3& p : a.tcp_cmd_) {
+    top_cmd.x.push_back(p.x()), top_cmd.y.push_back(p.y());
+    side_cmd.x.push_back(p.x()), side_cmd.y.push_back(p.z());
+  }
+  std::vector<PlotSeries> top = {top_cmd}, side = {side_cmd}, deviation, error;
+  int colour = 0;
+  for (const auto& [trace, label] : {std::pair{&a, label_a}, std::pair{&b, label_b}}) {
+    const char* c = plot_color(colour++);
+    PlotSeries t{label, {}, {}, c}, s{label, {}, {}, c}, d{label, {}, {}, c}, e{label, {}, {}, c};
+    const std::vector<double> dist = trace->path_deviation(window_s);
+    for (size_t k = 0; k < trace->t_.size(); ++k) {
+      t.x.push_back(trace->tcp_act_[k].x()), t.y.push_back(trace->tcp_act_[k].y());
+      s.x.push_back(trace->tcp_act_[k].x()), s.y.push_back(trace->tcp_act_[k].z());
+      d.x.push_back(trace->t_[k]), d.y.push_back(dist[k] * 1e3);
+      e.x.push_back(trace->t_[k]), e.y.push_back(trace->following_error_[k].cwiseAbs().maxCoeff() * 1e3);
+    }
+    top.push_back(t), side.push_back(s), deviation.push_back(d), error.push_back(e);
+  }
+  const std::vector<PlotPanel> panels = {
+      {"TCP path, top view (simulated)", "x [m]", "y [m]", top, {}, {}, true},
+      {"TCP path, side view (simulated)", "x [m]", "z [m]", side, {}, {}, true},
+      {"distance of the simulated TCP from the command path", "t [s]", "[mm]", deviation, {}, {}, false},
+      {"largest following error over the axes", "t [s]", "[mrad]", error, {}, {}, false},
+  };
+  return svg_figure(title, panels);
+}
+
 }  // namespace rds::cli

@@ -27,6 +27,10 @@ class SimTrace {
   // TCP path top and side view (command dashed, simulated solid), path deviation, following error per axis,
   // motor torque over its limit per axis.
   std::string svg(const std::string& title, double window_s) const;
+  // Two runs of the same program side by side (e.g. smooth and ramp planner): their TCP paths against the
+  // command, distance from the path, and the largest following error over all axes, over time.
+  static std::string svg_compare(const std::string& title, const SimTrace& a, const std::string& label_a,
+                                 const SimTrace& b, const std::string& label_b, double window_s);
 
  private:
   const RobotModel& model_;

@@ -378,6 +378,9 @@ TEST(Cli, SimulateAProgram) {
       rds("simulate " + kPuma + prog + " --planner both --out " + stem + ".csv --svg " + stem + ".svg");
   ASSERT_EQ(both.exit_code, 0) << both.err;
   const auto jb = both.json();
+  EXPECT_EQ(jb["comparison_plot"], stem + ".svg");
+  EXPECT_NE(slurp(stem + ".svg").find("smooth vs ramp planner"), std::string::npos);
+  std::remove((stem + ".svg").c_str());
   for (const char* planner : {"_smooth.svg", "_ramp.svg"}) {  // the plots, one per planner
     const std::string svg = slurp(stem + planner);
     EXPECT_EQ(svg.rfind("<svg", 0), 0u) << planner;
