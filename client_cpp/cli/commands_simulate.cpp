@@ -1,8 +1,12 @@
 // rds simulate: a robot program through the virtual controller session, with the service calls an OLP
 // front-end makes (SET_INITIAL_POSITION, SET_NEXT_TARGET on "need more data" or "final step", GET_NEXT_STEP
 // per IPO cycle); JSON summary of how the simulated robot really moved, CSV trace per IPO step.
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -90,7 +94,15 @@ nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args
   StepOutput o;
   const int settle_steps = static_cast<int>(std::lround(a.settle_s / program.settings.ipo_cycle));
   int settled = 0;
+  // Progress on a terminal: simulated time and motion, twice a second (long programs take a while).
+  const bool tty = isatty(STDERR_FILENO);
+  auto shown = std::chrono::steady_clock::now();
   while (ok && settled <= settle_steps) {
+    if (tty && std::chrono::steady_clock::now() - shown > std::chrono::milliseconds(500)) {
+      shown = std::chrono::steady_clock::now();
+      std::fprintf(stderr, "\rsimulate%s%s: %.2f s simulated, motion %zu of %zu ", planner.empty() ? "" : " ",
+                   planner.c_str(), o.elapsed_s, next, program.motions.size());
+    }
     const RrsStatus st = s.get_next_step(o);
     if (st == RrsStatus::NeedMoreData) {
       send();
@@ -108,6 +120,7 @@ nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args
     }
     if (done) ++settled;  // then watch the robot settle on the last target
   }
+  if (tty) std::fprintf(stderr, "\r%60s\r", "");
   nlohmann::json messages = nlohmann::json::array();
   while (auto msg = s.get_message()) messages.push_back(message_json(*msg));
   const std::vector<double> path = trace.path_deviation(kPathWindowS);
