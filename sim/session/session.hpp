@@ -197,6 +197,7 @@ class Session {
   bool in_position() const;
   bool settled();  // in position, or given up after settle_timeout_s (warning 106), for the current stop
   bool read_rcs_data(const std::string& id, RcsParameter& out) const;  // false: no such parameter
+  RrsStatus modify_cycle(const std::string& id, double value);
   RrsStatus set_positive(const char* service, double x, double hi, const char* unit, double& field);
   RrsStatus set_joint_fractions(const char* service, const VecX& fractions, VecX MotionSpeeds::*each);
   void collect_messages();

@@ -58,7 +58,8 @@ RrsStatus Session::select_work_frames(const Iso3& X_WB, const Iso3& X_FT) {
 }
 
 std::vector<std::string> Session::rcs_parameter_ids() const {
-  std::vector<std::string> ids = {"robot", "dynamics", "ipo_cycle_s", "substep_s", "override_speed"};
+  std::vector<std::string> ids = {"robot",          "dynamics",         "ipo_cycle_s",  "substep_s",
+                                  "override_speed", "position_cycle_s", "speed_cycle_s"};
   for (const std::string& axis : model_->joint_names)
     for (const char* p : {".K_PP", ".K_P", ".K_I", ".q_min_rad", ".q_max_rad", ".qd_max_rad_s",
                           ".qdd_max_rad_s2", ".gear_ratio", ".motor_torque_max_Nm"})
@@ -77,7 +78,11 @@ bool Session::read_rcs_data(const std::string& id, RcsParameter& out) const {
   else if (id == "ipo_cycle_s")
     out.contents = num(options_.planner.ipo_cycle), out.writable = true;
   else if (id == "substep_s")
-    out.contents = num(options_.planner.ipo_cycle / substeps_);
+    out.contents = num(options_.planner.ipo_cycle / substeps_), out.writable = true;
+  else if (id == "position_cycle_s")
+    out.contents = num(m.position_cycle), out.writable = true;
+  else if (id == "speed_cycle_s")
+    out.contents = num(m.speed_cycle), out.writable = true;
   else if (id == "override_speed")
     out.contents = num(options_.planner.override_speed), out.writable = true;
   else {
@@ -118,6 +123,29 @@ RrsStatus Session::get_rcs_data(const std::string& id, RcsParameter& out) {
   return RrsStatus::Ok;
 }
 
+// The substep (the largest: SessionOptions::substep_max) and the controller's loop cycles (0 = continuous),
+// while no motion is queued; the arm goes on from its state, payload and wrench kept.
+RrsStatus Session::modify_cycle(const std::string& id, double v) {
+  const bool substep = id == "substep_s";
+  if (!(v >= 0 && v <= 0.1) || (substep && !(v > 0)))
+    return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: \"" + id + "\" must be in " +
+                                                (substep ? "(0, 0.1]" : "[0, 0.1] (0: continuous)") + " s");
+  RobotState state;
+  if (loop_) state = loop_->state();
+  if (substep) {
+    options_.substep_max = v;
+    substeps_ = ipo_substeps(options_.planner.ipo_cycle, v);
+    if (const std::string bad = make_world(); !bad.empty()) return fail(RrsStatus::InvalidArgument, bad);
+  } else {
+    auto changed = std::make_shared<RobotModel>(*model_);
+    (id == "position_cycle_s" ? changed->position_cycle : changed->speed_cycle) = v;
+    model_ = std::move(changed);
+    ik_ = InverseKinematics(model_);
+  }
+  if (loop_ || (dynamics_ && state.q.size())) rebuild_loop(state);
+  return RrsStatus::Ok;
+}
+
 RrsStatus Session::modify_rcs_data(const std::string& id, const std::string& contents) {
   if (auto bad = wrong_state("MODIFY_RCS_DATA", Needs::Session)) return *bad;
   RcsParameter current;
@@ -133,6 +161,7 @@ RrsStatus Session::modify_rcs_data(const std::string& id, const std::string& con
   if (id == "ipo_cycle_s") return set_interpolation_time(v);
   if (id == "override_speed") return set_override_speed(v);
   if (auto bad = wrong_state("MODIFY_RCS_DATA", Needs::Idle)) return *bad;
+  if (id == "substep_s" || id == "position_cycle_s" || id == "speed_cycle_s") return modify_cycle(id, v);
   if (!(v > 0)) return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: \"" + id + "\" must be > 0");
   const int k = static_cast<int>(
       std::find(model_->joint_names.begin(), model_->joint_names.end(), id.substr(0, id.find('.'))) -

@@ -374,6 +374,42 @@ TEST_F(SessionTest, FlybyCriteriaByNumberAsRrsSelectsThem) {
   EXPECT_GT(cancelled.size(), rrs.size() + 5);  // the exact stop costs cycles
 }
 
+TEST_F(SessionTest, SubstepAndControllerCyclesAreRcsData) {
+  // MODIFY_RCS_DATA substep_s gives the same run as a session opened with that substep; a sampled speed loop
+  // (speed_cycle_s) changes the run; bad values and a moving arm are refused.
+  const VecX target = deg({-20, 40, -120, 30, 20, 10});
+  auto run_to = [&](Session& s) {
+    EXPECT_EQ(s.set_initial_position(q0), RrsStatus::Ok);
+    EXPECT_EQ(s.set_next_target(ptp(target)), RrsStatus::Ok);
+    return run(s);
+  };
+  auto fast = open("ode", true, 1e-3);
+  const std::vector<StepOutput> expected = run_to(*fast);
+  auto s = open("ode", true);
+  Session::RcsParameter p;
+  for (const char* bad : {"0", "-1e-3", "0.2", "nan"})
+    EXPECT_EQ(s->modify_rcs_data("substep_s", bad), RrsStatus::InvalidArgument) << bad;
+  EXPECT_EQ(s->modify_rcs_data("speed_cycle_s", "-0.001"), RrsStatus::InvalidArgument);
+  ASSERT_EQ(s->modify_rcs_data("substep_s", "0.001"), RrsStatus::Ok);
+  ASSERT_EQ(s->get_rcs_data("substep_s", p), RrsStatus::Ok);
+  EXPECT_DOUBLE_EQ(std::stod(p.contents), 0.001);
+  const std::vector<StepOutput> got = run_to(*s);
+  ASSERT_EQ(got.size(), expected.size());
+  for (size_t k = 0; k < got.size(); ++k) ASSERT_EQ(got[k].q_act, expected[k].q_act) << k;
+  ASSERT_EQ(s->modify_rcs_data("speed_cycle_s", "0.002"), RrsStatus::Ok);
+  ASSERT_EQ(s->get_rcs_data("speed_cycle_s", p), RrsStatus::Ok);
+  EXPECT_EQ(p.contents, "0.002");
+  const std::vector<StepOutput> sampled = run_to(*s);
+  double apart = 0;
+  for (size_t k = 0; k < std::min(sampled.size(), got.size()); ++k)
+    apart = std::max(apart, (sampled[k].q_act - got[k].q_act).cwiseAbs().maxCoeff());
+  EXPECT_GT(apart, 1e-5);  // a 2 ms speed loop is not the continuous one
+  ASSERT_EQ(s->set_next_target(ptp(q0)), RrsStatus::Ok);
+  StepOutput out;
+  ASSERT_EQ(s->get_next_step(out), RrsStatus::Ok);
+  EXPECT_EQ(s->modify_rcs_data("position_cycle_s", "0.001"), RrsStatus::WrongState);
+}
+
 class PointAccuracyTest : public SessionTest {
  protected:
   // Seconds from the first step to the final step of a PTP, an exact stop and a PTP back, with `accuracy`;
