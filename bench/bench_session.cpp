@@ -112,8 +112,8 @@ void program_benchmark(benchmark::State& state, const char* dynamics, double sub
   for (int k = 0; k < 3; ++k) motions.insert(motions.end(), program->motions.begin(), program->motions.end());
   SessionOptions o = options(dynamics, substep_max);
   o.planner = program->settings;
-  std::vector<double> step_us;
-  double simulated = 0;
+  std::vector<double> step_us;  // every GET_NEXT_STEP but each session's first
+  double simulated = 0, first_us = 0;
   int failed = 0;
   for (auto _ : state) {
     auto opened = Session::initialize(model, o);
@@ -127,11 +127,15 @@ void program_benchmark(benchmark::State& state, const char* dynamics, double sub
     };
     send();
     StepOutput out;
-    for (bool more = true; more;) {
+    for (bool more = true, first = true; more; first = false) {
       const auto t0 = std::chrono::steady_clock::now();
       const RrsStatus st = call_next_step(s, out);
-      step_us.push_back(
-          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+      const double us =
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+      if (first)
+        first_us = std::max(first_us, us);  // a new world's first step (ODE sizes its work memory)
+      else
+        step_us.push_back(us);
       if (static_cast<int>(st) < 0) {
         ++failed;
         break;
@@ -148,6 +152,7 @@ void program_benchmark(benchmark::State& state, const char* dynamics, double sub
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
   state.counters["step_p50_us"] = at(0.5);
   state.counters["step_p99_us"] = at(0.99);
+  state.counters["first_step_max_us"] = first_us;
   state.counters["step_max_us"] = step_us.back();
 }
 
