@@ -39,7 +39,7 @@ int ipo_substeps(double ipo_cycle, double substep_max);
 enum class TargetType : int {
   AsGiven = 0,    // joints when given, else the pose (the default)
   Joint = 1,      // the joints; a target without joints is refused
-  Cartesian = 2,  // the pose; joints are converted by forward kinematics (keeping their Status/Turn)
+  Cartesian = 2,  // the pose; joints alone are converted by forward kinematics (keeping their Status/Turn)
   CircVia = 3,    // this call's position is the next CIRC's auxiliary point; the type before stays selected
 };
 

@@ -232,6 +232,7 @@ RrsStatus Session::select_point_accuracy(PointAccuracy a) {
 }
 
 RrsStatus Session::set_point_accuracy_parameter(PointAccuracy a, double window) {
+  if (auto bad = wrong_state("SET_POINT_ACCURACY_PARAMETER", Needs::Session)) return *bad;
   if (a != PointAccuracy::Coarse && a != PointAccuracy::Fine)
     return fail(RrsStatus::InvalidArgument,
                 "SET_POINT_ACCURACY_PARAMETER: a window for 1 (coarse) or 2 (fine)");
@@ -245,6 +246,8 @@ RrsStatus Session::set_next_target(int target_id, const Target& given) {
     if (!given.q)
       return fail(RrsStatus::InvalidArgument, "SET_NEXT_TARGET: the target type is joint: no joints");
     target.X_WT.reset();
+  } else if (target_type_ == TargetType::Cartesian && given.X_WT) {
+    target.q.reset();  // the pose counts
   } else if (target_type_ == TargetType::Cartesian && given.q) {
     if (given.q->size() != model_->nq || !given.q->allFinite())
       return fail(RrsStatus::InvalidArgument,

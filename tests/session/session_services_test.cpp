@@ -304,6 +304,9 @@ TEST_F(SessionTest, TheTargetTypeSelectsWhatATargetMeans) {
   ASSERT_EQ(s->select_motion_type(MotionType::Lin), RrsStatus::Ok);
   ASSERT_EQ(s->set_next_target(3, Target{q0, {}, {}, {}}), RrsStatus::Ok);
   const std::vector<StepOutput> line = run(*s);
+  // With both, the pose counts: back to X1 although the joints say q0.
+  ASSERT_EQ(s->set_next_target(4, Target{q0, X1, {}, {}}), RrsStatus::Ok);
+  EXPECT_LT((run(*s).back().X_cmd.translation() - X1.translation()).norm(), 1e-9);
   EXPECT_LT((line.back().q_cmd - q0).norm(), 1e-9);
   const Vec3 a = X1.translation(), b = X0.translation();
   for (const StepOutput& o : line) {
