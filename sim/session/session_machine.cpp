@@ -23,8 +23,9 @@ RrsStatus Session::select_dynamics(const std::string& dynamics) {
   const std::string before = options_.dynamics;
   options_.dynamics = dynamics;
   if (const std::string bad = make_world(); !bad.empty()) {
-    options_.dynamics = before;
+    options_.dynamics = before;  // nothing changes
     make_world();
+    if (interpolator_ && state.q.size()) rebuild_loop(state);
     return fail(RrsStatus::InvalidArgument, "SELECT_DYNAMICS: " + bad);
   }
   if (interpolator_ && state.q.size()) rebuild_loop(state);
@@ -46,7 +47,7 @@ RrsStatus Session::select_work_frames(const Iso3& X_WB, const Iso3& X_FT) {
   if (const std::string bad = make_world(); !bad.empty()) {
     model_ = std::move(before);  // nothing changes
     make_world();
-    if (loop_ && state.q.size()) rebuild_loop(state);
+    if (state.q.size()) rebuild_loop(state);
     return fail(RrsStatus::InvalidArgument, "SELECT_WORK_FRAMES: " + bad);
   }
   ik_ = InverseKinematics(model_);
@@ -133,16 +134,22 @@ RrsStatus Session::modify_cycle(const std::string& id, double v) {
   RobotState state;
   if (loop_) state = loop_->state();
   if (substep) {
+    const double before = options_.substep_max;
     options_.substep_max = v;
+    if (const std::string bad = make_world(); !bad.empty()) {
+      options_.substep_max = before;  // nothing changes
+      make_world();
+      if (state.q.size()) rebuild_loop(state);
+      return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: " + bad);
+    }
     substeps_ = ipo_substeps(options_.planner.ipo_cycle, v);
-    if (const std::string bad = make_world(); !bad.empty()) return fail(RrsStatus::InvalidArgument, bad);
   } else {
     auto changed = std::make_shared<RobotModel>(*model_);
     (id == "position_cycle_s" ? changed->position_cycle : changed->speed_cycle) = v;
     model_ = std::move(changed);
     ik_ = InverseKinematics(model_);
   }
-  if (loop_ || (dynamics_ && state.q.size())) rebuild_loop(state);
+  if (state.q.size()) rebuild_loop(state);
   return RrsStatus::Ok;
 }
 
