@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <vector>
@@ -118,6 +119,13 @@ nlohmann::json pose_json(const Iso3& X) {
 
 void print_json(const nlohmann::json& j) {
   std::cout << j.dump(2) << "\n";
+}
+
+void write_text_file(const std::string& path, const std::string& flag, const std::string& text) {
+  std::ofstream out(path);
+  if (!out) throw UsageError(flag + ": cannot write " + path);
+  out << text;
+  if (!out) throw std::runtime_error(flag + ": writing " + path + " failed");
 }
 
 }  // namespace rds::cli

@@ -44,4 +44,7 @@ nlohmann::json pose_json(const Iso3& X);           // {"T", "position", "abc_deg
 
 void print_json(const nlohmann::json& j);
 
+// Writes `text` to `path` (a plot, a report); the errors name the flag that gave the path.
+void write_text_file(const std::string& path, const std::string& flag, const std::string& text);
+
 }  // namespace rds::cli

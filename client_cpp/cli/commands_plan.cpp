@@ -94,10 +94,7 @@ void write_svg(const std::string& path, const RobotModel& m, const Program& prog
       {"joint velocity / its limit", "t [s]", "qd / qd_max", vel, {}, {-1, 1}, false},
       {"joint acceleration / its limit", "t [s]", "qdd / qdd_max", acc, {}, {-1, 1}, false},
   };
-  std::ofstream out(path);
-  if (!out) throw UsageError("--svg: cannot write " + path);
-  out << svg_figure(title, panels);
-  if (!out) throw std::runtime_error("--svg: writing " + path + " failed");
+  write_text_file(path, "--svg", svg_figure(title, panels));
 }
 
 void run_plan(const Args& a) {

@@ -43,7 +43,12 @@ void csv_row(std::ostream& csv, const StepOutput& o) {
       << rrs_status_name(o.status) << "\n";
 }
 
-constexpr double kPathWindowS = 2.0;  // [s] how far along the command path the nearest point is searched
+constexpr double kPathWindowS = 2.0;
+
+// "puma560: puma_corner.json", the start of a plot's title.
+std::string plot_title(const RobotModel& m, const Args& a) {
+  return m.name + ": " + a.program.substr(a.program.rfind('/') + 1);
+}  // [s] how far along the command path the nearest point is searched
 
 // One run of the program with `planner` ("": the program's own); the summary, `ok` false when it stopped.
 nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args& a,
@@ -137,13 +142,9 @@ nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args
       {"axes_at_limit", axis_names(*m, trace.at_limit())},
       {"messages", messages}};
   if (!svg_path.empty()) {
-    std::ofstream svg(svg_path);
-    if (!svg) throw UsageError("--svg: cannot write " + svg_path);
-    const std::string file = a.program.substr(a.program.rfind('/') + 1);
-    svg << trace.svg(m->name + ": " + file + " (" + (planner.empty() ? "the program's planner" : planner) +
-                         " planner, " + a.dynamics + ")",
-                     kPathWindowS);
-    if (!svg) throw std::runtime_error("--svg: writing " + svg_path + " failed");
+    const std::string planned = planner.empty() ? "the program's planner" : planner + " planner";
+    write_text_file(svg_path, "--svg",
+                    trace.svg(plot_title(*m, a) + " (" + planned + ", " + a.dynamics + ")", kPathWindowS));
     out["plot"] = svg_path;
   }
   return out;
@@ -183,12 +184,9 @@ void run_simulate(const Args& a) {
   nlohmann::json out = {{"planner", {"smooth", "ramp"}}};
   for (auto it = runs[0].begin(); it != runs[0].end(); ++it) out[it.key()] = {it.value(), runs[1][it.key()]};
   if (!a.svg.empty()) {  // and the two in one figure, under the name given
-    std::ofstream svg(a.svg);
-    if (!svg) throw UsageError("--svg: cannot write " + a.svg);
-    svg << SimTrace::svg_compare(m->name + ": " + a.program.substr(a.program.rfind('/') + 1) +
-                                     ", smooth vs ramp planner (" + a.dynamics + ")",
-                                 traces[0], "smooth", traces[1], "ramp", kPathWindowS);
-    if (!svg) throw std::runtime_error("--svg: writing " + a.svg + " failed");
+    write_text_file(a.svg, "--svg",
+                    SimTrace::svg_compare(plot_title(*m, a) + ", smooth vs ramp planner (" + a.dynamics + ")",
+                                          traces[0], "smooth", traces[1], "ramp", kPathWindowS));
     out["comparison_plot"] = a.svg;
   }
   // One line per field, so the two columns can be read against each other (still valid JSON).

@@ -49,7 +49,8 @@ IpoStatus PathPlayer::next(Interpolator& ip, IpoSample& out) {
     if (buf_.size() == 1 && ended_ && tau >= a.t) out.qd.setZero(), out.qdd.setZero();
   } else {  // between two samples: the quintic through both, in program time
     const IpoSample& b = buf_[1];
-    JointCommand c{VecX(a.q.size()), VecX(a.q.size()), VecX(a.q.size())};
+    JointCommand& c = between_;
+    if (c.q.size() != a.q.size()) c = {VecX(a.q.size()), VecX(a.q.size()), VecX(a.q.size())};
     fine_interpolate(a, b, tau, c);
     out.q = c.q;
     path_qd_ = c.qd;

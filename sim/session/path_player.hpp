@@ -6,6 +6,7 @@
 #include <deque>
 
 #include "sim/rcs/interpolator.hpp"
+#include "sim/rcs/ptp.hpp"
 
 namespace rds {
 
@@ -33,6 +34,7 @@ class PathPlayer {
   long cycle_ = 0;
   bool ended_ = false;  // the last sample in buf_ ends everything queued so far
   VecX path_qd_;
+  JointCommand between_;  // the quintic between two samples (a member: no allocation per cycle)
 };
 
 }  // namespace rds

@@ -83,6 +83,24 @@ std::string Session::make_world() {
   return {};
 }
 
+std::string Session::remake_world(const std::function<void()>& undo) {
+  RobotState state;  // continue from where the arm stands (at rest on the last command without dynamics)
+  if (loop_) {
+    state = loop_->state();
+  } else if (interpolator_) {
+    state.q = last_.q;
+    state.qd = VecX::Zero(model_->nq);
+    state.time = last_.t;
+  }
+  const std::string bad = make_world();
+  if (!bad.empty()) {
+    undo();  // nothing changes
+    make_world();
+  }
+  if (state.q.size()) rebuild_loop(state);
+  return bad;
+}
+
 RrsStatus Session::fail(RrsStatus s, const std::string& text) {
   messages_.push_back({Severity::Error, RcsCode::InvalidRequest, text, 0});
   return s;
@@ -115,18 +133,10 @@ RrsStatus Session::set_initial_position(const VecX& q) {
     if (q[k] < m.limits[k].q_min || q[k] > m.limits[k].q_max)
       return fail(RrsStatus::InvalidArgument,
                   "SET_INITIAL_POSITION: " + m.joint_names[k] + " is outside its position limits");
-  interpolator_ = std::make_unique<Interpolator>(model_, options_.planner, q);
-  seen_ = 0;
   last_ = {0.0, q, VecX::Zero(m.nq), VecX::Zero(m.nq), tcp_in_world(m, q), 0};
-  player_ = std::make_unique<PathPlayer>(model_, options_.planner.ipo_cycle);
-  player_->reset(last_);
+  restart_at(q);  // the clock at 0
   cancel_when_stopped_ = false;
-  clock_base_ = 0;
-  cycles_ = 0;
   diverged_ = false;
-  held_.reset();
-  settling_since_ = -1;
-  stop_settled_ = false;
   circ_via_.reset();  // a half-given CIRC does not survive a restart
   RobotState start;
   start.q = q;

@@ -7,6 +7,7 @@
 // GET_MESSAGE and leaves the session as it was.
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -207,6 +208,9 @@ class Session {
   void restart_at(const VecX& q);  // a fresh interpolator and player at rest on q, the clock running on
   void rebuild_loop(const RobotState& state);
   std::string make_world();  // dynamics_ for options_.dynamics and model_, with payload and wrench; "" = ok
+  // make_world after a change of options_ or model_; when it fails, `undo` reverts the change and the old
+  // world comes back. Either way the control loop goes on from the arm's state. "" = ok, else why it failed.
+  std::string remake_world(const std::function<void()>& undo);
   RobotModelPtr model_;
   InverseKinematics ik_;
   SessionOptions options_;

@@ -16,19 +16,10 @@ RrsStatus Session::select_dynamics(const std::string& dynamics) {
   if (auto bad = wrong_state("SELECT_DYNAMICS", Needs::Idle)) return *bad;
   if (dynamics != "ode" && dynamics != "reference" && dynamics != "none")
     return fail(RrsStatus::InvalidArgument, "SELECT_DYNAMICS: \"ode\", \"reference\" or \"none\"");
-  RobotState state;  // continue from where the arm stands (at rest on the last command without dynamics)
-  state.q = loop_ ? loop_->state().q : last_.q;
-  state.qd = loop_ ? loop_->state().qd : VecX::Zero(model_->nq);
-  state.time = last_.t;
   const std::string before = options_.dynamics;
   options_.dynamics = dynamics;
-  if (const std::string bad = make_world(); !bad.empty()) {
-    options_.dynamics = before;  // nothing changes
-    make_world();
-    if (interpolator_ && state.q.size()) rebuild_loop(state);
+  if (const std::string bad = remake_world([&] { options_.dynamics = before; }); !bad.empty())
     return fail(RrsStatus::InvalidArgument, "SELECT_DYNAMICS: " + bad);
-  }
-  if (interpolator_ && state.q.size()) rebuild_loop(state);
   return RrsStatus::Ok;
 }
 
@@ -40,21 +31,12 @@ RrsStatus Session::select_work_frames(const Iso3& X_WB, const Iso3& X_FT) {
   auto changed = std::make_shared<RobotModel>(*model_);
   changed->base = X_WB;
   changed->tool = X_FT;
-  RobotState state;
-  if (loop_) state = loop_->state();
   RobotModelPtr before = model_;
   model_ = std::move(changed);
-  if (const std::string bad = make_world(); !bad.empty()) {
-    model_ = std::move(before);  // nothing changes
-    make_world();
-    if (state.q.size()) rebuild_loop(state);
+  if (const std::string bad = remake_world([&] { model_ = before; }); !bad.empty())
     return fail(RrsStatus::InvalidArgument, "SELECT_WORK_FRAMES: " + bad);
-  }
   ik_ = InverseKinematics(model_);
-  if (interpolator_) {
-    restart_at(last_.q);
-    if (state.q.size()) rebuild_loop(state);
-  }
+  if (interpolator_) restart_at(last_.q);  // targets from now on are in the new frames
   return RrsStatus::Ok;
 }
 
@@ -131,25 +113,19 @@ RrsStatus Session::modify_cycle(const std::string& id, double v) {
   if (!(v >= 0 && v <= 0.1) || (substep && !(v > 0)))
     return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: \"" + id + "\" must be in " +
                                                 (substep ? "(0, 0.1]" : "[0, 0.1] (0: continuous)") + " s");
-  RobotState state;
-  if (loop_) state = loop_->state();
   if (substep) {
     const double before = options_.substep_max;
     options_.substep_max = v;
-    if (const std::string bad = make_world(); !bad.empty()) {
-      options_.substep_max = before;  // nothing changes
-      make_world();
-      if (state.q.size()) rebuild_loop(state);
+    if (const std::string bad = remake_world([&] { options_.substep_max = before; }); !bad.empty())
       return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: " + bad);
-    }
     substeps_ = ipo_substeps(options_.planner.ipo_cycle, v);
-  } else {
-    auto changed = std::make_shared<RobotModel>(*model_);
-    (id == "position_cycle_s" ? changed->position_cycle : changed->speed_cycle) = v;
-    model_ = std::move(changed);
-    ik_ = InverseKinematics(model_);
+    return RrsStatus::Ok;
   }
-  if (state.q.size()) rebuild_loop(state);
+  auto changed = std::make_shared<RobotModel>(*model_);  // the cascade takes its loop cycles from the model
+  (id == "position_cycle_s" ? changed->position_cycle : changed->speed_cycle) = v;
+  model_ = std::move(changed);
+  ik_ = InverseKinematics(model_);
+  if (loop_) rebuild_loop(loop_->state());
   return RrsStatus::Ok;
 }
 

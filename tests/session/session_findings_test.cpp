@@ -43,7 +43,9 @@ class Findings : public ::testing::TestWithParam<Arm> {
     Payload p;
     p.mass = payload_kg;
     p.com = m->tool.translation();
-    if (payload_kg > 0) EXPECT_EQ(s.value()->set_payload(p), RrsStatus::Ok);
+    if (payload_kg > 0) {
+      EXPECT_EQ(s.value()->set_payload(p), RrsStatus::Ok);
+    }
     EXPECT_EQ(s.value()->set_initial_position(q0), RrsStatus::Ok);
     return std::move(s).value();
   }
@@ -139,7 +141,7 @@ INSTANTIATE_TEST_SUITE_P(
     Arms, Findings,
     ::testing::Values(Arm{"puma560.json", {10, 50, -135, 15, 40, -15}, 0.2, 0.5, 5, 50, 0.12, {0, 1, 2.5}},
                       Arm{"kr16.json", {0, -90, 90, 0, 90, 0}, 0.4, 1.0, 5, 50, 0.2, {0, 8, 16}}),
-    [](const auto& info) { return std::string(info.param.file).substr(0, 4); });
+    [](const auto& arm) { return std::string(arm.param.file).substr(0, 4); });
 
 }  // namespace
 }  // namespace rds

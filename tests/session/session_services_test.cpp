@@ -422,8 +422,9 @@ class PointAccuracyTest : public SessionTest {
     auto s = open(dynamics, true);  // with velocity feed-forward, as the session runs by default
     EXPECT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
     EXPECT_EQ(s->select_point_accuracy(accuracy), RrsStatus::Ok);
-    if (accuracy != PointAccuracy::Ipo)
+    if (accuracy != PointAccuracy::Ipo) {
       EXPECT_EQ(s->set_point_accuracy_parameter(accuracy, window), RrsStatus::Ok);
+    }
     EXPECT_EQ(s->set_next_target(1, Target{deg({-20, 40, -120, 30, 20, 10}), {}, {}, {}}), RrsStatus::Ok);
     EXPECT_EQ(s->set_next_target(2, Target{q0, {}, {}, {}}), RrsStatus::Ok);
     const std::vector<StepOutput> outs = run(*s);
@@ -432,8 +433,9 @@ class PointAccuracyTest : public SessionTest {
         *start_error = outs[k - 1].following_error.cwiseAbs().maxCoeff();
     *warnings = 0;
     while (auto msg = s->get_message()) *warnings += msg->code == RcsCode::PositioningTimeout;
-    if (accuracy != PointAccuracy::Ipo && window > 1e-9)  // the final step waits for the window too
+    if (accuracy != PointAccuracy::Ipo && window > 1e-9) {  // the final step waits for the window too
       EXPECT_LE(outs.back().following_error.cwiseAbs().maxCoeff(), window);
+    }
     return outs.back().elapsed_s;
   }
 };

@@ -60,7 +60,9 @@ TEST_F(SessionTest, WrongStateAndBadArgumentsAreErrorsThatLeaveTheSessionUsable)
   EXPECT_EQ(s->set_next_target(fast), RrsStatus::MotionRefused);
   EXPECT_EQ(s->set_next_target(lin(shifted(Vec3(0, 0.1, 0)))), RrsStatus::Ok);
   EXPECT_EQ(run(*s).back().status, RrsStatus::FinalStep);
-  auto bad = Session::initialize(m, SessionOptions{"mujoco"});
+  SessionOptions mujoco;
+  mujoco.dynamics = "mujoco";
+  auto bad = Session::initialize(m, mujoco);
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.error(), "INITIALIZE: dynamics must be \"ode\", \"reference\" or \"none\" (got \"mujoco\")");
   for (double bad_step : {0.0, -1e-3, std::nan(""), 1.0}) {
@@ -247,7 +249,9 @@ TEST_F(SessionTest, ATcpWrenchIsHeldByTheDrives) {
     auto s = open("reference");
     ASSERT_TRUE(s);
     ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
-    if (k == 1) ASSERT_EQ(s->set_tcp_wrench(w), RrsStatus::Ok);
+    if (k == 1) {
+      ASSERT_EQ(s->set_tcp_wrench(w), RrsStatus::Ok);
+    }
     ASSERT_EQ(s->set_next_target(ptp(q0)), RrsStatus::Ok);
     StepOutput out;
     for (int j = 0; j < 150; ++j) ASSERT_GE(static_cast<int>(s->get_next_step(out)), 0);
