@@ -1,9 +1,10 @@
 # One library per layer, linked only downwards (ARCHITECTURE.md): a wrong-way include fails to link.
-add_library(rds_core core/pose.cpp core/status.cpp)
+add_library(rds_core core/pose.cpp core/status.cpp core/input_text.cpp)
 target_include_directories(rds_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rds_core PUBLIC Eigen3::Eigen)
 
-add_library(rds_model model/json_reader.cpp model/load_model.cpp model/validate_inertia.cpp)
+add_library(rds_model model/json_reader.cpp model/load_model.cpp model/validate_inertia.cpp
+            model/validate_model.cpp)
 target_link_libraries(rds_model PUBLIC rds_core PRIVATE nlohmann_json::nlohmann_json)
 
 add_library(rds_kinematics kinematics/forward_kinematics.cpp kinematics/jacobian.cpp

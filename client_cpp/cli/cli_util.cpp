@@ -1,15 +1,21 @@
 #include "client_cpp/cli/cli_util.hpp"
 
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 #include <vector>
 
+#include "sim/core/input_text.hpp"
 #include "sim/core/pose.hpp"
+#include "sim/dynamics/state_check.hpp"
 #include "sim/model/load_model.hpp"
+#include "sim/model/validate_model.hpp"
 
 namespace rds::cli {
 
@@ -18,16 +24,12 @@ VecX parse_vector(const std::string& text, const std::string& flag, int expected
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    const char* begin = item.c_str();
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(begin, &end);
-    while (end && *end == ' ') ++end;
-    if (item.empty() || end == begin || *end != '\0')
-      throw UsageError(flag + ": \"" + item + "\" is not a number (expected comma-separated numbers)");
-    if (!std::isfinite(v) || errno == ERANGE)
-      throw UsageError(flag + ": \"" + item + "\" is not a finite number");
-    values.push_back(v);
+    const std::optional<double> v = parse_decimal(item);
+    if (!v)
+      throw UsageError(flag + ": " + quoted_value(item) +
+                       " is not a finite decimal number (expected comma-separated numbers)");
+    values.push_back(*v);
+    if (values.size() > 1000) throw UsageError(flag + ": more than 1000 values");
   }
   if (!text.empty() && text.back() == ',') throw UsageError(flag + ": trailing comma");
   if (values.empty()) throw UsageError(flag + ": no values given");
@@ -50,7 +52,57 @@ RobotModelPtr load_model_or_throw(const std::string& path) {
 RobotModelPtr with_gravity(const RobotModelPtr& model, const Vec3& gravity) {
   RobotModel copy = *model;
   copy.gravity = gravity;
+  if (auto bad = validate_model(copy)) throw UsageError("--gravity: " + bad->what);
   return std::make_shared<const RobotModel>(std::move(copy));
+}
+
+void check_joint_input(const RobotModel& model, const VecX& v, JointInput kind, const std::string& flag) {
+  const VecX none;
+  const std::string bad =
+      check_joint_inputs(model, kind == JointInput::Q ? v : none, kind == JointInput::Qd ? v : none,
+                         kind == JointInput::Qdd ? v : none, kind == JointInput::Tau ? v : none);
+  if (!bad.empty()) throw UsageError(flag + bad.substr(bad.find(':')));
+}
+
+void check_wrench_input(const Vec6& wrench, const std::string& flag) {
+  if (const std::string bad = check_wrench(wrench); !bad.empty()) throw UsageError(flag + ": " + bad);
+}
+
+namespace {
+
+bool strict_integer(const std::string& s) {
+  size_t i = s.size() > 0 && (s[0] == '-' || s[0] == '+') ? 1 : 0;
+  if (i == s.size() || s.size() > 19) return false;
+  for (; i < s.size(); ++i)
+    if (s[i] < '0' || s[i] > '9') return false;
+  return true;
+}
+
+void add_number_checks(CLI::App* app) {
+  const CLI::Validator decimal(
+      [](std::string& s) {
+        return parse_decimal(s) ? std::string()
+                                : "\"" + one_line(s, 40) + "\" is not a finite decimal number";
+      },
+      "DECIMAL");
+  const CLI::Validator integer(
+      [](std::string& s) {
+        return strict_integer(s) ? std::string() : "\"" + one_line(s, 40) + "\" is not an integer";
+      },
+      "INTEGER");
+  for (CLI::Option* opt : app->get_options()) {
+    const std::string type = opt->get_type_name();
+    // CLI11 appends its checks' descriptions to the type name ("FLOAT:FLOAT in [...]").
+    if (type.rfind("FLOAT", 0) == 0) opt->check(decimal);
+    if (type.rfind("INT", 0) == 0 || type.rfind("UINT", 0) == 0) opt->check(integer);
+  }
+  for (CLI::App* sub : app->get_subcommands({})) add_number_checks(sub);
+}
+
+}  // namespace
+
+void strict_numbers(CLI::App& app) {
+  add_number_checks(&app);
 }
 
 VecX joint_vector(const RobotModel& model, const std::string& q_text, const std::string& pose_name,
@@ -110,6 +162,14 @@ nlohmann::json message_json(const RcsMessage& msg) {
           {"text", msg.text}};
 }
 
+std::string refusal_text(const std::string& program_file, const std::vector<RcsMessage>& messages) {
+  for (auto it = messages.rbegin(); it != messages.rend(); ++it)
+    if (it->severity == Severity::Error)
+      return program_file + ": " + (it->motion > 0 ? "/motions/" + std::to_string(it->motion - 1) : "/") +
+             ": " + it->text + " (error " + std::to_string(static_cast<int>(it->code)) + ")";
+  return program_file + ": the program stopped (see messages)";
+}
+
 nlohmann::json pose_json(const Iso3& X) {
   return {{"T", to_json(Eigen::MatrixXd(X.matrix()))},
           {"position", to_json(VecX(X.translation()))},
@@ -117,15 +177,57 @@ nlohmann::json pose_json(const Iso3& X) {
           {"quaternion_wxyz", to_json(VecX(quaternion_wxyz(X.linear())))}};
 }
 
+std::string non_finite_field(const nlohmann::json& j, const std::string& pointer) {
+  if (j.is_number_float()) return std::isfinite(j.get<double>()) ? "" : (pointer.empty() ? "/" : pointer);
+  if (j.is_array()) {
+    for (size_t i = 0; i < j.size(); ++i)
+      if (std::string bad = non_finite_field(j[i], pointer + "/" + std::to_string(i)); !bad.empty())
+        return bad;
+  } else if (j.is_object()) {
+    for (const auto& [key, value] : j.items())
+      if (std::string bad = non_finite_field(value, pointer + "/" + key); !bad.empty()) return bad;
+  }
+  return {};
+}
+
 void print_json(const nlohmann::json& j) {
+  if (const std::string bad = non_finite_field(j); !bad.empty())
+    throw std::runtime_error("the result has a non-finite number at " + bad +
+                             " (the inputs are beyond what double arithmetic can answer)");
   std::cout << j.dump(2) << "\n";
 }
 
+OutputFile::OutputFile(const std::string& path, const std::string& flag) : path_(path), flag_(flag) {
+  out_.open(path, std::ios::binary | std::ios::trunc);
+  if (!out_) throw UsageError(flag + ": cannot write " + path + ": " + std::strerror(errno));
+  errno = 0;
+}
+
+OutputFile::~OutputFile() {
+  if (out_.is_open()) out_.close();  // an exception is on its way; close() reports the normal end
+}
+
+void OutputFile::failed(const char* doing) {
+  const int err = errno;
+  out_.close();
+  struct stat st {};
+  if (::stat(path_.c_str(), &st) == 0 && S_ISREG(st.st_mode)) std::remove(path_.c_str());
+  throw std::runtime_error(flag_ + ": " + doing + " " + path_ +
+                           " failed: " + (err ? std::strerror(err) : "the stream failed"));
+}
+
+void OutputFile::close() {
+  if (!out_.is_open()) return;
+  out_.flush();  // errno still holds the reason of a failed write before (it was 0 after opening)
+  if (!out_) failed("writing");
+  out_.close();
+  if (!out_) failed("closing");
+}
+
 void write_text_file(const std::string& path, const std::string& flag, const std::string& text) {
-  std::ofstream out(path);
-  if (!out) throw UsageError(flag + ": cannot write " + path);
-  out << text;
-  if (!out) throw std::runtime_error(flag + ": writing " + path + " failed");
+  OutputFile out(path, flag);
+  *out << text;
+  out.close();
 }
 
 }  // namespace rds::cli

@@ -1,9 +1,11 @@
 #pragma once
 // Shared pieces of the rds subcommands: argument parsing with one-line errors (exit 2), model loading, JSON
 // output.
+#include <fstream>
 #include <stdexcept>
 #include <string>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "sim/model/robot_model.hpp"
@@ -16,15 +18,27 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// "a,b,c" → numbers; `flag` names the option in messages. expected = 0: any count ≥ 1.
+// "a,b,c" → plain decimal numbers (parse_decimal: no hex, nan or inf); `flag` names the option in messages.
+// expected = 0: any count ≥ 1 (at most 1000).
 VecX parse_vector(const std::string& text, const std::string& flag, int expected = 0);
 Vec3 parse_vec3(const std::string& text, const std::string& flag);
 
 // Loads and validates a model, or throws UsageError with the loader's located message.
 RobotModelPtr load_model_or_throw(const std::string& path);
 
-// A copy of the model with another world gravity [m/s²] (--gravity).
+// A copy of the model with another world gravity [m/s²] (--gravity), checked as the model file's is.
 RobotModelPtr with_gravity(const RobotModelPtr& model, const Vec3& gravity);
+
+// Joint inputs of the dynamics within their bounds (check_joint_inputs), else UsageError naming the flag.
+// `kind` is which of q, qd, qdd, tau the values are.
+enum class JointInput { Q, Qd, Qdd, Tau };
+void check_joint_input(const RobotModel& model, const VecX& values, JointInput kind, const std::string& flag);
+// A tool wrench [N, N·m] within check_wrench's bounds, else UsageError naming the flag.
+void check_wrench_input(const Vec6& wrench, const std::string& flag);
+
+// Every numeric option of every subcommand takes only plain decimal text (CLI11 alone would read "nan",
+// "inf" and hex floats); misuse is exit 2 naming the flag.
+void strict_numbers(CLI::App& app);
 
 // Joint vector from --q (radians) or a named pose of the model (--pose); exactly one must be given.
 VecX joint_vector(const RobotModel& model, const std::string& q_text, const std::string& pose_name,
@@ -37,14 +51,39 @@ nlohmann::json limit_warnings(const RobotModel& model, const VecX& q);
 nlohmann::json axis_names(const RobotModel& model, uint64_t mask);
 // {"severity", "code", "motion", "text"} of an interpolator / session message.
 nlohmann::json message_json(const RcsMessage& message);
+// The error line of a refused program: "<program file>: /motions/<k-1>: <the refusal's text>" for the last
+// error among `messages` (its motion k, 1-based), located like the loader's errors.
+std::string refusal_text(const std::string& program_file, const std::vector<RcsMessage>& messages);
 
 nlohmann::json to_json(const VecX& v);
 nlohmann::json to_json(const Eigen::MatrixXd& m);  // row-major nested arrays
 nlohmann::json pose_json(const Iso3& X);           // {"T", "position", "abc_deg", "quaternion_wxyz"}
 
+// Prints j on stdout. A result is never printed with a non-finite number (JSON would show null): that throws
+// naming the field, exit 1.
 void print_json(const nlohmann::json& j);
+// The first field of j holding a non-finite number, as a JSON pointer; "" when there is none.
+std::string non_finite_field(const nlohmann::json& j, const std::string& pointer = "");
 
-// Writes `text` to `path` (a plot, a report); the errors name the flag that gave the path.
+// A file the CLI writes (a trace, a plot). Every failure — opening, writing, the final flush and close —
+// throws naming the flag, the file and the OS reason ("--out: writing /dev/full failed: No space left on
+// device"); a regular file that could not be written completely is removed (nothing half-written stays).
+class OutputFile {
+ public:
+  OutputFile() = default;
+  OutputFile(const std::string& path, const std::string& flag);
+  ~OutputFile();
+  explicit operator bool() const { return out_.is_open(); }
+  std::ostream& operator*() { return out_; }
+  void close();  // flush, close, check
+
+ private:
+  [[noreturn]] void failed(const char* doing);
+  std::ofstream out_;
+  std::string path_, flag_;
+};
+
+// Writes `text` to `path` (a plot, a report) through an OutputFile.
 void write_text_file(const std::string& path, const std::string& flag, const std::string& text);
 
 }  // namespace rds::cli

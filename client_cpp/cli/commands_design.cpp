@@ -5,6 +5,8 @@
 #include "client_cpp/cli/cli_util.hpp"
 #include "client_cpp/cli/commands.hpp"
 #include "sim/control/design.hpp"
+#include "sim/model/validate_model.hpp"
+#include "sim/rcs/messages.hpp"
 
 namespace rds::cli {
 namespace {
@@ -45,6 +47,12 @@ void run_design(const Args& a) {
   const RobotModelPtr m = load_model_or_throw(a.model);
   if (a.axis < 0 || a.axis > m->nq)
     throw UsageError("--axis: must be 1.." + std::to_string(m->nq) + ", got " + std::to_string(a.axis));
+  // Given values in the model file's ranges (validate_model), named by their flag.
+  for (const auto& [flag, v, lo, hi] :
+       {std::tuple{"--zeta", a.zeta, 0.0, 1.0}, std::tuple{"--nT", a.n_T, 0.5, MachineBounds::n_T},
+        std::tuple{"--sp", a.s_p, 0.0, MachineBounds::s_p}})
+    if (!std::isnan(v) && !(v > lo && v <= hi))
+      throw UsageError(std::string(flag) + format_text(": must be in (%g, %g], got %g", lo, hi, v));
   const DesignOverride choice{a.zeta, a.n_T, a.s_p};
   nlohmann::json axes = nlohmann::json::array();
   for (int k = 0; k < m->nq; ++k) {

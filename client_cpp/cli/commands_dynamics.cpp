@@ -32,23 +32,33 @@ Setup setup(const Args& a) {
   if (!a.gravity.empty()) s.model = with_gravity(s.model, parse_vec3(a.gravity, "--gravity"));
   s.data = std::make_unique<DynamicsData>(*s.model);
   s.q = joint_vector(*s.model, a.q, a.pose);
+  check_joint_input(*s.model, s.q, JointInput::Q, "--q");
   s.options.friction = !a.no_friction;
   s.options.armature = !a.no_armature;
   if (!a.fext.empty() && !a.fext_tcp.empty()) throw UsageError("give either --fext or --fext-tcp, not both");
-  if (!a.fext.empty()) s.options.tool_wrench = parse_vector(a.fext, "--fext", 6);
-  if (!a.fext_tcp.empty())
-    s.options.tool_wrench = flange_wrench_from_tcp(*s.model, parse_vector(a.fext_tcp, "--fext-tcp", 6));
+  if (!a.fext.empty()) {
+    s.options.tool_wrench = parse_vector(a.fext, "--fext", 6);
+    check_wrench_input(s.options.tool_wrench, "--fext");
+  }
+  if (!a.fext_tcp.empty()) {
+    const Vec6 w = parse_vector(a.fext_tcp, "--fext-tcp", 6);
+    check_wrench_input(w, "--fext-tcp");
+    s.options.tool_wrench = flange_wrench_from_tcp(*s.model, w);
+  }
   return s;
 }
 
-VecX vector_or_zero(const std::string& text, const std::string& flag, int n) {
-  return text.empty() ? VecX::Zero(n) : parse_vector(text, flag, n);
+VecX joint_input(const RobotModel& m, const std::string& text, const std::string& flag, JointInput kind,
+                 bool required = false) {
+  const VecX v = text.empty() && !required ? VecX::Zero(m.nq) : parse_vector(text, flag, m.nq);
+  check_joint_input(m, v, kind, flag);
+  return v;
 }
 
 void run_id(const Args& a) {
   Setup s = setup(a);
-  const int n = s.model->nq;
-  const VecX qd = vector_or_zero(a.qd, "--qd", n), qdd = vector_or_zero(a.qdd, "--qdd", n);
+  const VecX qd = joint_input(*s.model, a.qd, "--qd", JointInput::Qd),
+             qdd = joint_input(*s.model, a.qdd, "--qdd", JointInput::Qdd);
   const VecX& tau = rnea(*s.model, *s.data, s.q, qd, qdd, s.options);
   print_json(
       {{"tau", to_json(tau)}, {"unit", "N·m, link side"}, {"warnings", limit_warnings(*s.model, s.q)}});
@@ -56,8 +66,8 @@ void run_id(const Args& a) {
 
 void run_fd(const Args& a) {
   Setup s = setup(a);
-  const int n = s.model->nq;
-  const VecX qd = vector_or_zero(a.qd, "--qd", n), tau = parse_vector(a.tau, "--tau", n);
+  const VecX qd = joint_input(*s.model, a.qd, "--qd", JointInput::Qd),
+             tau = joint_input(*s.model, a.tau, "--tau", JointInput::Tau, true);
   auto backend = make_dynamics(a.backend, s.model);
   if (!backend) throw UsageError("--backend: " + backend.error());
   Dynamics& dyn = *backend.value();
@@ -86,10 +96,11 @@ void run_demo(const Args& a) {
   req.seed = s.q;
   const IkResult r = ik.solve(req);
   nlohmann::json sols = nlohmann::json::array();
-  for (const IkSolution& sol : r.solutions)
-    sols.push_back({{"q_deg", to_json(VecX(sol.q * kRadToDeg))},
-                    {"status", sol.status ? nlohmann::json(*sol.status) : nlohmann::json(nullptr)},
-                    {"turn", sol.turn}});
+  for (const IkSolution& sol : r.solutions) {
+    nlohmann::json js = {{"q_deg", to_json(VecX(sol.q * kRadToDeg))}, {"turn", sol.turn}};
+    if (sol.status) js["status"] = *sol.status;  // (no Status without a spherical wrist)
+    sols.push_back(js);
+  }
   const VecX g = gravity_torques(m, *s.data, s.q);
   nlohmann::json out = {{"model", m.name},
                         {"pose", a.pose.empty() ? "--q" : a.pose},

@@ -8,18 +8,20 @@
 #include "sim/kinematics/inverse_kinematics.hpp"
 #include "sim/kinematics/jacobian.hpp"
 #include "sim/model/load_model.hpp"
+#include "sim/rcs/validate_motion.hpp"
+#include "sim/session/session.hpp"
 
 namespace rds::cli {
 namespace {
 
 struct Args {
   std::string model, q, pose, position, abc_deg, seed;
-  int status = -1, turn = -1;
+  long long status = 0, turn = 0;
+  bool status_given = false, turn_given = false;
   bool all = false, flange = false;
 };
 
 nlohmann::json singularity_json(const IkSolution& s) {
-  if (!s.singularity) return nullptr;
   return {{"wrist_rad", s.singularity->wrist_rad},
           {"elbow_rad", s.singularity->elbow_rad},
           {"shoulder_m", s.singularity->shoulder_m},
@@ -28,6 +30,8 @@ nlohmann::json singularity_json(const IkSolution& s) {
 
 void run_model_check(const Args& a) {
   const RobotModelPtr m = load_model_or_throw(a.model);
+  // Everything INITIALIZE checks, located in the file (the values were checked by the loader).
+  if (const std::string bad = check_machine_data(*m); !bad.empty()) throw UsageError(a.model + ": " + bad);
   nlohmann::json poses = nlohmann::json::array();
   for (const auto& [name, q] : m->poses) poses.push_back(name);
   const InverseKinematics ik(m);
@@ -69,21 +73,24 @@ void run_ik(const Args& a) {
   IkRequest req;
   req.X_WT = pose_from_xyz_abc_deg(parse_vec3(a.position, "--position"), parse_vec3(a.abc_deg, "--abc-deg"));
   if (!a.seed.empty()) req.seed = parse_vector(a.seed, "--seed", m->nq);
-  if (a.status >= 0) {
-    if (a.status > 7) throw UsageError("--status: must be 0..7 (3 bits), got " + std::to_string(a.status));
-    req.status = a.status;
+  if (a.status_given) {
+    if (a.status < 0 || a.status > 7)
+      throw UsageError("--status: must be 0..7 (3 bits), got " + std::to_string(a.status));
+    req.status = static_cast<int>(a.status);
   }
-  if (a.turn >= 0) {
-    if (a.turn >= (1 << m->nq)) throw UsageError("--turn: must be < 2^" + std::to_string(m->nq));
-    req.turn = a.turn;
+  if (a.turn_given) {
+    if (a.turn < 0 || a.turn > max_turn(m->nq))
+      throw UsageError("--turn: must be 0.." + std::to_string(max_turn(m->nq)) + ", got " +
+                       std::to_string(a.turn));
+    req.turn = static_cast<int>(a.turn);
   }
   const InverseKinematics ik(m);
   const IkResult r = ik.solve(req);
   nlohmann::json sols = nlohmann::json::array();
   for (const IkSolution& s : r.solutions) {
     nlohmann::json js = {{"q", to_json(s.q)}, {"turn", s.turn}};
-    js["status"] = s.status ? nlohmann::json(*s.status) : nlohmann::json(nullptr);
-    js["singularity"] = singularity_json(s);
+    if (s.status) js["status"] = *s.status;  // absent: no closed form, no Status
+    if (s.singularity) js["singularity"] = singularity_json(s);
     sols.push_back(js);
     if (!a.all) break;
   }
@@ -128,8 +135,10 @@ void add_kinematics_commands(CLI::App& app) {
   ik->add_option("--position", args->position, "TCP position x,y,z [m]")->required();
   ik->add_option("--abc-deg", args->abc_deg, "TCP orientation A,B,C [deg] (Rz(A)·Ry(B)·Rx(C))")->required();
   ik->add_option("--seed", args->seed, "joint positions to stay near [rad] (default: home)");
-  ik->add_option("--status", args->status, "KUKA Status: keep only this configuration (0..7)");
-  ik->add_option("--turn", args->turn, "KUKA Turn: bit i set = joint i+1 negative");
+  ik->add_option("--status", args->status, "KUKA Status: keep only this configuration (0..7)")
+      ->each([args](const std::string&) { args->status_given = true; });
+  ik->add_option("--turn", args->turn, "KUKA Turn: bit i set = joint i+1 negative")
+      ->each([args](const std::string&) { args->turn_given = true; });
   ik->add_flag("--all", args->all, "all configurations, nearest to the seed first");
   ik->callback([args] { run_ik(*args); });
 }

@@ -10,6 +10,7 @@
 #include "sim/kinematics/forward_kinematics.hpp"
 #include "sim/rcs/interpolator.hpp"
 #include "sim/rcs/program_json.hpp"
+#include "sim/rcs/validate_motion.hpp"
 
 namespace rds::cli {
 namespace {
@@ -21,8 +22,8 @@ struct Args {
 };
 
 void write_csv(const std::string& path, const RobotModel& m, const std::vector<IpoSample>& samples) {
-  std::ofstream csv(path);
-  if (!csv) throw UsageError("--out: cannot write " + path);
+  OutputFile file(path, "--out");
+  std::ostream& csv = *file;
   csv.precision(12);
   csv << "t";
   for (const char* name : {"q_cmd", "qd_cmd", "qdd_cmd"})
@@ -36,7 +37,7 @@ void write_csv(const std::string& path, const RobotModel& m, const std::vector<I
     csv << "," << p.x() << "," << p.y() << "," << p.z() << "," << abc.x() << "," << abc.y() << "," << abc.z()
         << "\n";
   }
-  if (!csv) throw std::runtime_error("--out: writing " + path + " failed");
+  file.close();
 }
 
 nlohmann::json limit_json(const RobotModel& m, const std::vector<IpoSample>& samples, double ipo,
@@ -107,6 +108,7 @@ void run_plan(const Args& a) {
       s.speeds.planner = a.planner == "ramp" ? ProfileKind::Ramp : ProfileKind::Smooth;
   if (a.override_pct != 0) program.settings.override_speed = a.override_pct / 100;
   if (a.strict) program.settings.strict = true;
+  if (auto bad = validate_settings(program.settings)) throw UsageError("--override: " + bad->what);
   const PlanResult r = plan_program(m, program);
   nlohmann::json motions = nlohmann::json::array(), messages = nlohmann::json::array();
   for (const MotionTiming& t : r.timing)
@@ -135,9 +137,7 @@ void run_plan(const Args& a) {
     out["plot"] = a.svg;
   }
   print_json(out);
-  if (!r.ok)
-    throw std::runtime_error(
-        "plan: the program was refused (see messages); planned up to the refused motion");
+  if (!r.ok) throw std::runtime_error(refusal_text(a.program, r.messages) + " (planned up to that motion)");
 }
 
 }  // namespace
@@ -149,8 +149,8 @@ void add_plan_command(CLI::App& app) {
   sub->add_option("--program", a->program, "robot program file (docs/program-format.md)")->required();
   sub->add_option("--planner", a->planner, "smooth or ramp for every motion (default: the program's)")
       ->check(CLI::IsMember({"smooth", "ramp"}));
-  sub->add_option("--override", a->override_pct, "speed override [%], (0, 100] (default: the program's)")
-      ->check(CLI::Range(1e-9, 100.0));
+  sub->add_option("--override", a->override_pct, "speed override [%], [1, 100] (default: the program's)")
+      ->check(CLI::Range(1.0, 100.0));
   sub->add_flag("--strict", a->strict, "refuse instead of adapting (no speed lowering or fly-by fallback)");
   sub->add_option("--out", a->out, "CSV: t, q_cmd, qd_cmd, qdd_cmd per axis, x, y, z [m], A, B, C [deg]");
   sub->add_option("--svg", a->svg,

@@ -14,6 +14,7 @@
 #include "client_cpp/cli/cli_util.hpp"
 #include "client_cpp/cli/commands.hpp"
 #include "client_cpp/cli/sim_report.hpp"
+#include "sim/dynamics/dynamics_data.hpp"
 #include "sim/kinematics/forward_kinematics.hpp"
 #include "sim/rcs/program_json.hpp"
 #include "sim/session/session.hpp"
@@ -23,7 +24,7 @@ namespace {
 
 struct Args {
   std::string model, program, planner, dynamics = "ode", out, svg, accuracy = "ipo";
-  double payload_kg = 0, settle_s = 0.5, substep_s = SessionOptions{}.substep_max;
+  double payload_kg = 0, settle_s = 0.5, substep_s = SessionOptions{}.substep_max, max_time_s = 3600;
   bool feedforward = true;
 };
 
@@ -50,10 +51,11 @@ std::string plot_title(const RobotModel& m, const Args& a) {
   return m.name + ": " + a.program.substr(a.program.rfind('/') + 1);
 }  // [s] how far along the command path the nearest point is searched
 
-// One run of the program with `planner` ("": the program's own); the summary, `ok` false when it stopped.
+// One run of the program with `planner` ("": the program's own); the summary. `failure` says why it stopped
+// early ("" when it ran to the end), located in the program file.
 nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args& a,
                              const std::string& planner, const std::string& csv_path,
-                             const std::string& svg_path, SimTrace& trace, bool& ok) {
+                             const std::string& svg_path, SimTrace& trace, std::string& failure) {
   if (!planner.empty())
     for (MotionSpec& s : program.motions)
       s.speeds.planner = planner == "ramp" ? ProfileKind::Ramp : ProfileKind::Smooth;
@@ -65,7 +67,7 @@ nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args
   auto opened = Session::initialize(m, options);
   if (!opened) throw UsageError(opened.error());
   Session& s = *opened.value();
-  if (a.payload_kg > 0) {  // a point mass at the TCP
+  if (a.payload_kg > 0) {  // a point mass at the TCP (its range checked in run_simulate)
     Payload p;
     p.mass = a.payload_kg;
     p.com = m->tool.translation();
@@ -76,23 +78,23 @@ nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args
                                                           : PointAccuracy::Ipo;
   if (s.select_point_accuracy(accuracy) != RrsStatus::Ok) throw UsageError(s.get_message()->text);
   if (s.set_initial_position(program.q_start) != RrsStatus::Ok) throw UsageError(s.get_message()->text);
-  std::ofstream csv;
+  std::optional<OutputFile> csv_file;
   if (!csv_path.empty()) {
-    csv.open(csv_path);
-    if (!csv) throw UsageError("--out: cannot write " + csv_path);
-    csv.precision(12);
-    csv_header(csv, m->nq);
+    csv_file.emplace(csv_path, "--out");
+    (**csv_file).precision(12);
+    csv_header(**csv_file, m->nq);
   }
   double cycle_time = 0;
   size_t next = 0;
-  ok = true;
-  bool done = false;
+  bool ok = true, done = false, finished = false;
+  std::string over_budget;
   auto send = [&] {  // the OLP side: the next target, or the end of the program
     if (next < program.motions.size()) {
       ok = s.set_next_target(program.motions[next++]) == RrsStatus::Ok;
       return true;
     }
     s.finish_program();
+    finished = true;
     return false;
   };
   send();
@@ -108,8 +110,19 @@ nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args
       std::fprintf(stderr, "\rsimulate%s%s: %.2f s simulated, motion %zu of %zu ", planner.empty() ? "" : " ",
                    planner.c_str(), o.elapsed_s, next, program.motions.size());
     }
+    if (o.elapsed_s > a.max_time_s) {  // the work is bounded whatever the program holds
+      over_budget =
+          format_text("the simulation passed its budget of %g s simulated time (--max-time)", a.max_time_s);
+      ok = false;
+      break;
+    }
     const RrsStatus st = s.get_next_step(o);
     if (st == RrsStatus::NeedMoreData) {
+      if (finished) {  // the session asks for targets after the end of the program: never loop on it
+        over_budget = "the session asked for more targets after FINISH_PROGRAM";
+        ok = false;
+        break;
+      }
       send();
       continue;
     }
@@ -118,7 +131,7 @@ nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args
       break;
     }
     trace.add(o);
-    if (csv) csv_row(csv, o);
+    if (csv_file) csv_row(**csv_file, o);
     if (st == RrsStatus::FinalStep && !done && !send()) {
       done = true;
       cycle_time = o.elapsed_s;
@@ -126,8 +139,14 @@ nlohmann::json simulate_once(const RobotModelPtr& m, Program program, const Args
     if (done) ++settled;  // then watch the robot settle on the last target
   }
   if (tty) std::fprintf(stderr, "\r%60s\r", "");
+  if (csv_file) csv_file->close();
   nlohmann::json messages = nlohmann::json::array();
-  while (auto msg = s.get_message()) messages.push_back(message_json(*msg));
+  std::vector<RcsMessage> all;
+  while (auto msg = s.get_message()) {
+    messages.push_back(message_json(*msg));
+    all.push_back(*msg);
+  }
+  failure = ok ? "" : !over_budget.empty() ? a.program + ": " + over_budget : refusal_text(a.program, all);
   const std::vector<double> path = trace.path_deviation(kPathWindowS);
   nlohmann::json out = {
       {"ok", ok},
@@ -161,25 +180,30 @@ void run_simulate(const Args& a) {
   const RobotModelPtr m = load_model_or_throw(a.model);
   auto loaded = load_program(a.program, *m);
   if (!loaded) throw UsageError(loaded.error());
-  if (!(a.payload_kg >= 0) || a.payload_kg > 1e4) throw UsageError("--payload-kg: must be in [0, 1e4] kg");
+  Payload payload;
+  payload.mass = a.payload_kg;
+  if (auto bad = validate_payload(payload)) throw UsageError("--payload-kg: " + *bad);
   if (!(a.settle_s >= 0) || a.settle_s > 60) throw UsageError("--settle: must be in [0, 60] s");
-  if (!(a.substep_s > 0) || a.substep_s > 0.1) throw UsageError("--substep: must be in (0, 0.1] s");
-  bool ok = true;
+  if (const std::string bad = check_substep(loaded->settings.ipo_cycle, a.substep_s); !bad.empty())
+    throw UsageError("--substep: " + bad);
+  if (!(a.max_time_s > 0) || a.max_time_s > 1e6) throw UsageError("--max-time: must be in (0, 1e6] s");
+  std::string failure;
   if (a.planner != "both") {
     SimTrace trace(*m);
-    print_json(simulate_once(m, *loaded, a, a.planner, a.out, a.svg, trace, ok));
-    if (!ok) throw std::runtime_error("simulate: the program stopped (see messages)");
+    print_json(simulate_once(m, *loaded, a, a.planner, a.out, a.svg, trace, failure));
+    if (!failure.empty()) throw std::runtime_error(failure);
     return;
   }
   // Side by side: every summary field as [smooth, ramp].
   nlohmann::json runs[2];
   const char* planners[2] = {"smooth", "ramp"};
   SimTrace traces[2] = {SimTrace(*m), SimTrace(*m)};
-  bool all_ok = true;
+  std::string first_failure;
   for (int k = 0; k < 2; ++k) {
     runs[k] = simulate_once(m, *loaded, a, planners[k], a.out.empty() ? "" : with_suffix(a.out, planners[k]),
-                            a.svg.empty() ? "" : with_suffix(a.svg, planners[k]), traces[k], ok);
-    all_ok &= ok;
+                            a.svg.empty() ? "" : with_suffix(a.svg, planners[k]), traces[k], failure);
+    if (first_failure.empty() && !failure.empty())
+      first_failure = std::string(planners[k]) + " planner: " + failure;
   }
   nlohmann::json out = {{"planner", {"smooth", "ramp"}}};
   for (auto it = runs[0].begin(); it != runs[0].end(); ++it) out[it.key()] = {it.value(), runs[1][it.key()]};
@@ -193,8 +217,10 @@ void run_simulate(const Args& a) {
   std::string text = "{";
   for (auto it = out.begin(); it != out.end(); ++it)
     text += std::string(it == out.begin() ? "" : ",") + "\n  \"" + it.key() + "\": " + it.value().dump();
+  if (const std::string bad = non_finite_field(out); !bad.empty())
+    throw std::runtime_error("the result has a non-finite number at " + bad);
   std::cout << text << "\n}\n";
-  if (!all_ok) throw std::runtime_error("simulate: the program stopped (see messages)");
+  if (!first_failure.empty()) throw std::runtime_error(first_failure);
 }
 
 }  // namespace
@@ -217,6 +243,8 @@ void add_simulate_command(CLI::App& app) {
   sub->add_option("--substep", a->substep_s,
                   "largest control + dynamics step [s] (default 0.00025; 0.001 is 4x faster, less accurate: "
                   "docs/rrs-services.md)");
+  sub->add_option("--max-time", a->max_time_s,
+                  "budget: stop with an error after this much simulated time [s] (default 3600)");
   sub->add_flag("--velocity-feedforward,!--no-velocity-feedforward", a->feedforward,
                 "the command velocity into the position loop (default on, as industrial controllers run; "
                 "off: the paper's bare P-PI cascade, each axis trailing its command by q̇/K_PP)");

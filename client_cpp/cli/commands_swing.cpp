@@ -1,32 +1,34 @@
 // rds swing: integrate the arm under constant joint torques with either backend; JSON summary, optional CSV
 // trace.
 #include <cmath>
-#include <fstream>
 #include <memory>
+#include <optional>
 
 #include "client_cpp/cli/cli_util.hpp"
 #include "client_cpp/cli/commands.hpp"
 #include "sim/dynamics/backend.hpp"
 #include "sim/dynamics/drive_terms.hpp"
 #include "sim/dynamics/energy.hpp"
+#include "sim/dynamics/state_check.hpp"
+#include "sim/rcs/messages.hpp"
 
 namespace rds::cli {
 namespace {
 
 struct Args {
   std::string model, q0, qd0, tau, backend = "ode", out, gravity;
-  double duration = 1.0, dt = 1e-3, ode_step = OdeOptions{}.max_step;
+  double duration = 1.0, dt = 1e-3, ode_step = OdeOptions{}.max_step, max_steps = 1e7;
   bool no_friction = false, no_armature = false;
 };
 
-void write_csv_header(std::ofstream& csv, const RobotModel& m) {
+void write_csv_header(std::ostream& csv, const RobotModel& m) {
   csv << "t";
   for (int i = 1; i <= m.nq; ++i) csv << ",q" << i;
   for (int i = 1; i <= m.nq; ++i) csv << ",qd" << i;
   csv << "\n";
 }
 
-void write_csv_row(std::ofstream& csv, const RobotState& s) {
+void write_csv_row(std::ostream& csv, const RobotState& s) {
   csv << s.time;
   for (Eigen::Index i = 0; i < s.q.size(); ++i) csv << "," << s.q[i];
   for (Eigen::Index i = 0; i < s.qd.size(); ++i) csv << "," << s.qd[i];
@@ -36,14 +38,25 @@ void write_csv_row(std::ofstream& csv, const RobotState& s) {
 void run_swing(const Args& a) {
   RobotModelPtr m = load_model_or_throw(a.model);
   if (!a.gravity.empty()) m = with_gravity(m, parse_vec3(a.gravity, "--gravity"));
-  if (!(a.duration > 0) || !std::isfinite(a.duration) || a.duration > 1e6)
-    throw UsageError("--duration: must be in (0, 1e6] s");
-  if (!(a.dt > 0) || a.dt > a.duration) throw UsageError("--dt: must be in (0, duration] s");
-  if (!(a.ode_step > 0) || a.ode_step > a.dt) throw UsageError("--ode-step: must be in (0, dt] s");
+  if (!(a.duration > 0) || a.duration > 1e6) throw UsageError("--duration: must be in (0, 1e6] s");
+  if (!(a.dt >= 1e-6) || a.dt > a.duration) throw UsageError("--dt: must be in [1e-6 s, duration]");
+  if (!(a.ode_step >= 1e-6) || a.ode_step > a.dt) throw UsageError("--ode-step: must be in [1e-6 s, dt]");
+  if (!(a.max_steps >= 1) || a.max_steps > 1e10) throw UsageError("--max-steps: must be in [1, 1e10]");
+  // The work budget, checked before any step: integrator steps (ODE: one per --ode-step in each --dt).
+  const double integrator_steps =
+      std::ceil(a.duration / a.dt - 1e-9) * (a.backend == "ode" ? std::ceil(a.dt / a.ode_step - 1e-9) : 1.0);
+  if (integrator_steps > a.max_steps)
+    throw UsageError(format_text("--duration: %g s at --dt %g s", a.duration, a.dt) +
+                     (a.backend == "ode" ? format_text(" and --ode-step %g s", a.ode_step) : std::string()) +
+                     format_text(" is %.4g integrator steps, over the budget of %.4g (--max-steps)",
+                                 integrator_steps, a.max_steps));
   RobotState s;
   s.q = parse_vector(a.q0, "--q0", m->nq);
   s.qd = a.qd0.empty() ? VecX::Zero(m->nq) : parse_vector(a.qd0, "--qd0", m->nq);
   const VecX tau = a.tau.empty() ? VecX::Zero(m->nq) : parse_vector(a.tau, "--tau", m->nq);
+  check_joint_input(*m, s.q, JointInput::Q, "--q0");
+  check_joint_input(*m, s.qd, JointInput::Qd, "--qd0");
+  check_joint_input(*m, tau, JointInput::Tau, "--tau");
   OdeOptions ode;
   ode.max_step = a.ode_step;
   auto made = make_dynamics(a.backend, m, ode);
@@ -52,13 +65,12 @@ void run_swing(const Args& a) {
   dyn.options().friction = !a.no_friction;
   dyn.options().armature = !a.no_armature;
 
-  std::ofstream csv;
+  std::optional<OutputFile> csv;
   if (!a.out.empty()) {
-    csv.open(a.out);
-    if (!csv) throw UsageError("--out: cannot write " + a.out);
-    csv.precision(17);
-    write_csv_header(csv, *m);
-    write_csv_row(csv, s);
+    csv.emplace(a.out, "--out");
+    (**csv).precision(17);
+    write_csv_header(**csv, *m);
+    write_csv_row(**csv, s);
   }
   // Energy balance: E(t) − E(0) = work of the drive torques − friction losses; its residual is the
   // integration error (plus the trapezoid rule on the dt samples).
@@ -85,8 +97,9 @@ void run_swing(const Args& a) {
     worst_residual = std::max(worst_residual, std::fabs(e.total() - e0 - work));
     limits |= s.at_limit;
     saturated |= s.torque_saturated;
-    if (csv) write_csv_row(csv, s);
+    if (csv) write_csv_row(**csv, s);
   }
+  if (csv) csv->close();
   const double e1 = mechanical_energy(*m, data, s.q, s.qd, energy_opts).total();
   nlohmann::json out = {
       {"backend", a.backend},
@@ -123,6 +136,8 @@ void add_swing_command(CLI::App& app) {
   sub->add_option("--backend", a->backend, "ode (default) or reference")
       ->check(CLI::IsMember({"ode", "reference"}));
   sub->add_option("--ode-step", a->ode_step, "largest ODE substep [s] (default 0.00025)");
+  sub->add_option("--max-steps", a->max_steps,
+                  "budget: refuse a run of more integrator steps than this (default 1e7, ~1-2 min)");
   sub->add_option("--gravity", a->gravity, "world gravity gx,gy,gz [m/s²] (default: the model's)");
   sub->add_flag("--no-friction", a->no_friction, "leave out viscous and Coulomb friction");
   sub->add_flag("--no-armature", a->no_armature, "leave out the reflected rotor inertia");

@@ -154,8 +154,12 @@ Expected<ModelAxisDesign> model_axis_design(const RobotModel& model, int k, cons
 Expected<std::vector<CascadeGains>> model_gains(const RobotModel& model) {
   std::vector<CascadeGains> gains;
   for (int k = 0; k < model.nq; ++k) {
-    auto d = model_axis_design(model, k, axis_plant(model, k, true, model.home));
-    if (!d) return Error{d.error()};
+    const AxisPlant plant = axis_plant(model, k, true, model.home);
+    auto d = model_axis_design(model, k, plant);
+    // Located like the loader's errors: a plant the design cannot use is the drive's data, the rest the
+    // axis's control data.
+    const std::string at = "/joints/" + std::to_string(k) + (check_plant(plant) ? "/control" : "/drive");
+    if (!d) return Error{at + ": " + d.error()};
     gains.push_back(d->design.gains);
   }
   return gains;

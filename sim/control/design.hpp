@@ -76,7 +76,8 @@ struct ModelAxisDesign {
 Expected<ModelAxisDesign> model_axis_design(const RobotModel& model, int axis, const AxisPlant& plant,
                                             const DesignOverride& overrides = {});
 
-// The gains of every axis from the model file, the plant with the link at home (what a session runs).
+// The gains of every axis from the model file, the plant with the link at home (what a session runs). The
+// error starts with the JSON pointer of the axis's data at fault: "/joints/0/control: axis A1: s_p must …".
 Expected<std::vector<CascadeGains>> model_gains(const RobotModel& model);
 
 }  // namespace rds

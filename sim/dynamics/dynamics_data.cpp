@@ -45,9 +45,13 @@ DynamicsData::DynamicsData(const RobotModel& model)
 }
 
 std::optional<std::string> validate_payload(const Payload& p) {
-  if (!std::isfinite(p.mass) || p.mass < 0) return "payload mass must be finite and >= 0 kg";
-  if (!p.com.allFinite()) return "payload centre of mass must be finite";
-  if (!p.inertia.allFinite()) return "payload inertia must be finite";
+  // 0 (none) or a real load: lighter than a gram is no payload, and such values break ODE's mass checks.
+  if (!std::isfinite(p.mass) || p.mass < 0 || (p.mass > 0 && p.mass < 1e-3) || p.mass > 1e4)
+    return "payload mass must be 0 or in [0.001, 10000] kg";
+  if (!p.com.allFinite() || p.com.norm() > 100)
+    return "payload centre of mass must lie within 100 m of the flange";
+  if (!p.inertia.allFinite() || p.inertia.cwiseAbs().maxCoeff() > 1e5)
+    return "payload inertia entries must be finite and at most 1e5 kg·m²";
   if ((p.inertia - p.inertia.transpose()).cwiseAbs().maxCoeff() >
       1e-12 * (1 + p.inertia.cwiseAbs().maxCoeff()))
     return "payload inertia must be symmetric";

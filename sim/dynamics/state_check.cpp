@@ -14,6 +14,47 @@ std::string where(const RobotModel& model, int axis, double time) {
 
 }  // namespace
 
+std::string check_joint_inputs(const RobotModel& model, const VecX& q, const VecX& qd, const VecX& qdd,
+                               const VecX& tau) {
+  using B = InputBounds;
+  struct Input {
+    const char* name;
+    const VecX* v;
+    const char* unit;
+  };
+  for (const Input& in : {Input{"q", &q, "rad"}, Input{"qd", &qd, "rad/s"}, Input{"qdd", &qdd, "rad/s²"},
+                          Input{"tau", &tau, "N·m"}}) {
+    if (in.v->size() == 0) continue;
+    if (in.v->size() != model.nq)
+      return std::string(in.name) + ": needs " + std::to_string(model.nq) + " values, got " +
+             std::to_string(in.v->size());
+    for (int i = 0; i < model.nq; ++i) {
+      const JointLimits& l = model.limits[i];
+      const DriveParams& d = model.drives[i];
+      double bound = B::q;
+      std::string what = "the input bound";
+      if (in.v == &qd) bound = B::qd_over_limit * l.qd_max, what = "10 × its velocity limit";
+      if (in.v == &qdd) bound = B::qdd_over_limit * l.qdd_max, what = "1000 × its acceleration limit";
+      if (in.v == &tau)
+        bound = B::tau_over_peak * d.abs_ratio() * d.motor_torque_max,
+        what = "1000 × its drive's peak |i|·τ_max";
+      const double x = (*in.v)[i];
+      if (std::isfinite(x) && std::fabs(x) <= bound) continue;
+      std::ostringstream os;
+      os << in.name << ": axis " << model.joint_names[i] << " = " << x << " " << in.unit << " is beyond "
+         << what << " (" << bound << " " << in.unit << ")";
+      return os.str();
+    }
+  }
+  return {};
+}
+
+std::string check_wrench(const Vec6& w) {
+  if (w.allFinite() && w.head<3>().norm() <= InputBounds::wrench && w.tail<3>().norm() <= InputBounds::wrench)
+    return {};
+  return "the wrench must be finite with |f| ≤ 1e6 N and |m| ≤ 1e6 N·m";
+}
+
 Status check_step_input(const RobotModel& model, const VecX& q, const VecX& qd, const VecX& tau, double dt,
                         double time, std::string& message) {
   const auto n = model.nq;
@@ -31,7 +72,13 @@ Status check_step_input(const RobotModel& model, const VecX& q, const VecX& qd, 
       return Status::InvalidInput;
     }
   }
-  return check_state(model, q, qd, time, message) == Status::Ok ? Status::Ok : Status::InvalidInput;
+  if (check_state(model, q, qd, time, message) != Status::Ok) return Status::InvalidInput;
+  // (torques are clipped to the motors' limits by the step; forward dynamics callers check theirs)
+  if (std::string bad = check_joint_inputs(model, q, VecX(), VecX(), VecX()); !bad.empty()) {
+    message = "at t = " + std::to_string(time) + " s: " + bad;
+    return Status::InvalidInput;
+  }
+  return Status::Ok;
 }
 
 Status check_state(const RobotModel& model, const VecX& q, const VecX& qd, double time,

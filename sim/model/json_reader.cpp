@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "sim/core/input_text.hpp"
+
 namespace rds {
 namespace {
 
@@ -84,13 +86,18 @@ JsonNode JsonNode::at(size_t index) const {
 double JsonNode::number() const {
   if (!j_->is_number()) fail("expected a number, got " + type_name(*j_));
   const double v = j_->get<double>();
-  if (!std::isfinite(v)) fail("must be finite, got " + j_->dump());
+  if (!std::isfinite(v)) fail("must be finite, got " + shown());
   return v;
 }
 
-int JsonNode::integer() const {
-  if (!j_->is_number_integer()) fail("expected an integer, got " + j_->dump());
-  return j_->get<int>();
+long long JsonNode::integer(long long lo, long long hi) const {
+  const std::string range = std::to_string(lo) + ".." + std::to_string(hi);
+  if (!j_->is_number_integer()) fail("expected an integer in " + range + ", got " + shown());
+  const bool in = j_->is_number_unsigned()
+                      ? j_->get<unsigned long long>() <= static_cast<unsigned long long>(hi)
+                      : j_->get<long long>() >= lo && j_->get<long long>() <= hi;
+  if (!in) fail("must be an integer in " + range + ", got " + shown());
+  return j_->get<long long>();
 }
 
 std::string JsonNode::string() const {
@@ -112,42 +119,126 @@ std::vector<double> JsonNode::numbers(size_t n) const {
   return out;
 }
 
+std::string JsonNode::shown() const {
+  return one_line(j_->dump(), 80);
+}
+
 Vec3 JsonNode::vec3() const {
   const auto v = numbers(3);
   return {v[0], v[1], v[2]};
 }
 
-nlohmann::json parse_json_text(std::string_view text, const std::string& origin) {
-  try {
-    return nlohmann::json::parse(text.begin(), text.end());
-  } catch (const nlohmann::json::parse_error& e) {
-    // Translate the byte offset into line:column, which is what an editor shows.
-    size_t line = 1, column = 1;
-    const size_t end = std::min<size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
-    for (size_t i = 0; i < end; ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
+namespace {
+
+std::string line_column(std::string_view text, size_t byte) {
+  size_t line = 1, column = 1;
+  for (size_t i = 0; i < std::min(byte, text.size()); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
     }
-    std::string what = e.what();
-    const auto pos = what.find("syntax error");
-    if (pos != std::string::npos) what = what.substr(pos);
-    std::ostringstream os;
-    os << origin << ": line " << line << ", column " << column << ": invalid JSON: " << what;
-    throw std::runtime_error(os.str());
-  } catch (const nlohmann::json::out_of_range& e) {  // e.g. 1e999: the parser refuses numbers beyond double
-    std::string what = e.what();
-    const auto pos = what.find("] ");
-    if (pos != std::string::npos) what = what.substr(pos + 2);
-    throw std::runtime_error(origin + ": invalid JSON: " + what + " (numbers must be finite)");
   }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+// Builds the document from nlohmann's SAX events, refusing duplicate keys and deep nesting on the way. The
+// containers open are a stack of (value, its pointer); a value goes into the innermost one.
+class DomBuilder {
+ public:
+  using json = nlohmann::json;
+  json root;
+  std::string error_pointer, error;  // set when the builder stopped the parse
+
+  bool null() { return put(nullptr); }
+  bool boolean(bool v) { return put(v); }
+  bool number_integer(json::number_integer_t v) { return put(v); }
+  bool number_unsigned(json::number_unsigned_t v) { return put(v); }
+  bool number_float(json::number_float_t v, const std::string&) { return put(v); }
+  bool string(std::string& v) { return put(std::move(v)); }
+  bool binary(json::binary_t&) { return stop("", "binary values are not JSON"); }
+  bool start_object(std::size_t) { return open(json::object()); }
+  bool start_array(std::size_t) { return open(json::array()); }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+  bool key(std::string& k) {
+    Level& top = stack_.back();
+    if (top.value->contains(k))
+      return stop(top.pointer + "/" + escape_token(k), "duplicate key: given twice in the same object");
+    key_ = std::move(k);
+    return true;
+  }
+  bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& e) {
+    position_ = position;
+    message_ = e.what();
+    return false;
+  }
+  size_t position_ = 0;
+  std::string message_;
+
+ private:
+  struct Level {
+    json* value;
+    std::string pointer;
+  };
+  std::vector<Level> stack_;
+  std::string key_;
+
+  bool stop(std::string pointer, std::string what) {
+    error_pointer = std::move(pointer);
+    error = std::move(what);
+    return false;
+  }
+  // Where the next value goes and its pointer.
+  std::pair<json*, std::string> slot() {
+    if (stack_.empty()) return {&root, ""};
+    Level& top = stack_.back();
+    if (top.value->is_array()) {
+      const std::string p = top.pointer + "/" + std::to_string(top.value->size());
+      top.value->push_back(nullptr);
+      return {&top.value->back(), p};
+    }
+    return {&(*top.value)[key_], top.pointer + "/" + escape_token(key_)};
+  }
+  bool put(json v) {
+    *slot().first = std::move(v);
+    return true;
+  }
+  bool open(json container) {
+    auto [where, pointer] = slot();
+    if (stack_.size() >= static_cast<size_t>(kMaxJsonDepth))
+      return stop(pointer, "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    *where = std::move(container);
+    stack_.push_back({where, std::move(pointer)});
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return true;
+  }
+};
+
+}  // namespace
+
+nlohmann::json parse_json_text(std::string_view text, const std::string& origin) {
+  DomBuilder b;
+  if (nlohmann::json::sax_parse(text.begin(), text.end(), &b)) return std::move(b.root);
+  if (!b.error.empty()) throw JsonError(b.error_pointer, b.error);
+  // nlohmann's text: "[json.exception.parse_error.101] parse error at line 1, column 5: syntax error ..."
+  std::string what = b.message_;
+  for (const char* from : {"syntax error", "number overflow"})
+    if (const auto pos = what.find(from); pos != std::string::npos) {
+      what = what.substr(pos);
+      break;
+    }
+  if (what.rfind("number overflow", 0) == 0) what += " (numbers must be finite)";
+  throw std::runtime_error(origin + ": " + line_column(text, b.position_ == 0 ? 0 : b.position_ - 1) +
+                           ": invalid JSON: " + one_line(what, 300));
 }
 
 std::string located_message(const std::string& origin, const JsonError& e) {
-  return origin + ": " + (e.pointer().empty() ? std::string("/") : e.pointer()) + ": " + e.what();
+  return one_line(origin + ": " + (e.pointer().empty() ? std::string("/") : e.pointer()) + ": " + e.what());
 }
 
 }  // namespace rds

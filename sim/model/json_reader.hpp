@@ -48,12 +48,15 @@ class JsonNode {
   // Scalars. number() fails on non-numbers and on non-finite values.
   double number() const;
   double number(std::string_view key) const { return at(key).number(); }
-  int integer() const;
+  // An integer in [lo, hi], read exactly (4294967303 is not 7, 1.5 is not an integer).
+  long long integer(long long lo, long long hi) const;
   std::string string() const;
   bool boolean() const;
   // An array of exactly `n` finite numbers (n = 0: any length ≥ 1).
   std::vector<double> numbers(size_t n = 0) const;
   Vec3 vec3() const;
+  // The value as a message shows it: JSON text on one line, at most ~80 bytes.
+  std::string shown() const;
 
  private:
   void expect_object() const;
@@ -61,10 +64,13 @@ class JsonNode {
   std::string pointer_;
 };
 
-// Parses text, turning a syntax error into a message with line and column.
+// Parses text: a syntax error, a number beyond double and a nesting deeper than kMaxJsonDepth become a
+// message with line and column; a key given twice in one object is refused with its pointer (JSON leaves
+// duplicates undefined and nlohmann would silently keep the last, so a first "mass_kg": -3 could hide).
+inline constexpr int kMaxJsonDepth = 64;
 nlohmann::json parse_json_text(std::string_view text, const std::string& origin);
 
-// "<origin>: <pointer>: <what>" (pointer "" → "/" shown as the document root).
+// "<origin>: <pointer>: <what>" (pointer "" → "/" shown as the document root), on one line (one_line).
 std::string located_message(const std::string& origin, const JsonError& e);
 
 }  // namespace rds

@@ -40,6 +40,18 @@ bool Interpolator::add(const MotionSpec& spec) {
   const bool in_blend = spec.approx.any() || (pending_ && pending_->spec().approx.any());
   auto planned = PlannedMotion::plan(*model_, ik_, spec, index, q_end_, settings_, messages_, in_blend);
   if (!planned) return false;
+  const long held = static_cast<long>(ready_.size()) + (pending_ ? pending_->cycles() : 0);
+  if (held + planned->cycles() > settings_.max_queued_cycles) {
+    messages_.push_back({Severity::Error, RcsCode::BudgetExceeded,
+                         motion_name(spec, index) + ": " + std::to_string(planned->cycles()) +
+                             " IPO cycles more would queue " + std::to_string(held + planned->cycles()) +
+                             " ahead of the robot, over the budget of " +
+                             std::to_string(settings_.max_queued_cycles) +
+                             " (max_queued_cycles: settings/max_queued_cycles in a program, RCS data "
+                             "max_queued_cycles in a session); send it once the robot has moved on",
+                         index});
+    return false;
+  }
   const double ipo = settings_.ipo_cycle;
   long c0 = clock_;
   int from = 1;
@@ -123,17 +135,29 @@ PlanResult plan_program(const RobotModelPtr& model, const Program& program) {
       r.samples.push_back(std::move(s));
   };
   r.ok = true;
+  std::optional<RcsMessage> over;  // the plan keeps every sample: the queue budget bounds the whole program
   for (const MotionSpec& m : program.motions) {
     if (!ip.add(m)) {
       r.ok = false;
       break;
     }
     drain();
+    if (static_cast<long>(r.samples.size()) > program.settings.max_queued_cycles) {
+      over = RcsMessage{Severity::Error, RcsCode::BudgetExceeded,
+                        motion_name(m, ip.motions_added()) + ": the plan holds " +
+                            std::to_string(r.samples.size()) + " IPO samples, over the budget of " +
+                            std::to_string(program.settings.max_queued_cycles) +
+                            " for a whole program (settings/max_queued_cycles)",
+                        ip.motions_added()};
+      r.ok = false;
+      break;
+    }
   }
   ip.finish();
   drain();
   r.timing = ip.timing();
   r.messages = ip.messages();
+  if (over) r.messages.push_back(*over);
   return r;
 }
 

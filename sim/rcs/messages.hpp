@@ -27,6 +27,7 @@ enum class RcsCode : int {
   JointSpeedExceeded = 207,     // strict mode: the programmed Cartesian speed exceeds a joint limit
   FlybyImpossibleStrict = 208,  // strict mode: a programmed fly-by cannot be done
   InvalidRequest = 209,         // a motion or setting the interpolator cannot take (bad value, wrong state)
+  BudgetExceeded = 210,         // a motion (or the motions queued) would take more IPO cycles than allowed
 };
 
 struct RcsMessage {

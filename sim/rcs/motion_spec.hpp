@@ -60,9 +60,14 @@ struct MotionSpec {
 
 struct PlannerSettings {
   double ipo_cycle = 0.012;     // [s] interpolation cycle; every motion lasts a whole number of cycles
-  double override_speed = 1.0;  // speed override (0, 1]: uniform time scaling, path kept
-  double override_acc = 1.0;    // acceleration (and jerk) override (0, 1]
+  double override_speed = 1.0;  // speed override [0.01, 1]: uniform time scaling, path kept
+  double override_acc = 1.0;    // acceleration (and jerk) override [0.01, 1]
   bool strict = false;          // errors instead of the controller's adaptations (paper's RCS module)
+  // Budgets, checked before the work (error 210 names them): the IPO cycles one motion may last (an hour at
+  // the default cycle; each sample is planned, checked and held), and the samples the interpolator may hold
+  // ahead of the robot at once (`rds plan` holds the whole program).
+  long max_motion_cycles = 300000;
+  long max_queued_cycles = 1000000;
 };
 
 struct Program {

@@ -30,8 +30,16 @@ struct Planning {
   void warn(RcsCode code, const std::string& what, Severity s = Severity::Warning) const {
     messages.push_back({s, code, name() + ": " + what, index});
   }
-  int cycles(double duration) const {
-    return std::max(0, static_cast<int>(std::ceil(duration / settings.ipo_cycle - 1e-9)));
+  // The whole IPO cycles a motion of `duration` [s] lasts; nullopt (error 210) beyond the budget, checked
+  // before any sample is made (a NaN or 1e300 s duration is refused here, never cast to int).
+  std::optional<int> cycles(double duration) const {
+    const double n = std::ceil(duration / settings.ipo_cycle - 1e-9);
+    if (n <= static_cast<double>(settings.max_motion_cycles)) return std::max(0, static_cast<int>(n));
+    refuse(RcsCode::BudgetExceeded,
+           format_text("would last %.4g s = %.4g IPO cycles, over the budget of %.0f (max_motion_cycles: ",
+                       duration, n, static_cast<double>(settings.max_motion_cycles)) +
+               "settings/max_motion_cycles in a program, RCS data max_motion_cycles in a session)");
+    return std::nullopt;
   }
 };
 
@@ -88,9 +96,10 @@ std::optional<std::vector<IpoSample>> plan_ptp(const Planning& p, const VecX& q_
       p.model, q_start, *q_target, p.spec.speeds.planner,
       {p.spec.speeds.vel_axis, p.spec.speeds.acc_axis * oa, p.jerk_scale * p.spec.speeds.jerk_axis,
        p.spec.speeds.vel_axis_each, p.spec.speeds.acc_axis_each * oa, p.spec.speeds.jerk_axis_each});
-  const int n = p.cycles(ptp.duration() / p.settings.override_speed);
-  ptp.stretch_to(n * p.settings.ipo_cycle);
-  return sample_ptp(p, ptp, n);
+  const auto n = p.cycles(ptp.duration() / p.settings.override_speed);
+  if (!n) return std::nullopt;
+  ptp.stretch_to(*n * p.settings.ipo_cycle);
+  return sample_ptp(p, ptp, *n);
 }
 
 std::optional<Iso3> cartesian_target(const Planning& p, const Target& target, const char* what) {
@@ -139,6 +148,13 @@ std::optional<std::vector<IpoSample>> plan_cartesian(const Planning& p, const Ve
   const double oa = p.settings.override_acc;
   const CartesianLimits lim{{sp.vel_cp, sp.acc_cp * oa, sp.jerk_cp * oa},
                             {sp.vel_ori, sp.acc_ori * oa, sp.jerk_ori * oa}};
+  if (!p.spec.target.q) {  // an unreachable end is refused before a single sample is walked
+    IkRequest req;
+    req.X_WT = *X1;
+    req.seed = q_start;
+    const IkResult r = p.ik.solve(req);
+    if (r.solutions.empty()) return p.refuse(RcsCode::TargetOutOfReach, "target pose: " + r.error);
+  }
   const Iso3 X0 = tcp_in_world(p.model, q_start);
   Expected<CartesianMotion> made = Error{};
   if (p.spec.type == MotionType::Lin) {
@@ -169,7 +185,9 @@ std::optional<std::vector<IpoSample>> plan_cartesian(const Planning& p, const Ve
   std::vector<IpoSample> samples;
   LimitUse worst, last;
   for (int attempt = 0; attempt < 8; ++attempt) {
-    const int n = p.cycles(duration);
+    const auto cycles = p.cycles(duration);
+    if (!cycles) return std::nullopt;
+    const int n = *cycles;
     cm.stretch_to(n * p.settings.ipo_cycle);
     if (auto f = walk(p, cm, q_start, n, wrist, samples)) return p.refuse(f->code, f->what);
     const LimitUse use = limit_use(p.model, samples, p.settings.ipo_cycle, sp.planner == ProfileKind::Smooth);
@@ -204,8 +222,10 @@ std::optional<std::vector<IpoSample>> plan_cartesian(const Planning& p, const Ve
   return samples;
 }
 
-std::vector<IpoSample> plan_wait(const Planning& p, const VecX& q) {
-  std::vector<IpoSample> out(p.cycles(p.spec.wait_s) + 1);
+std::optional<std::vector<IpoSample>> plan_wait(const Planning& p, const VecX& q) {
+  const auto n = p.cycles(p.spec.wait_s);
+  if (!n) return std::nullopt;
+  std::vector<IpoSample> out(*n + 1);
   const Iso3 X = tcp_in_world(p.model, q);
   for (size_t k = 0; k < out.size(); ++k)
     out[k] = {k * p.settings.ipo_cycle, q, VecX::Zero(q.size()), VecX::Zero(q.size()), X, p.index};

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "sim/core/input_text.hpp"
 #include "sim/core/pose.hpp"
 #include "sim/model/json_reader.hpp"
 #include "sim/rcs/validate_motion.hpp"
@@ -24,15 +25,15 @@ VecX joints_deg(const JsonNode& n, const RobotModel& model) {
   return q;
 }
 
-Target read_pose(const JsonNode& n, bool with_configuration) {
+Target read_pose(const JsonNode& n, bool with_configuration, int nq) {
   if (with_configuration)
     n.only_keys({"xyz_m", "abc_deg", "status", "turn"});
   else
     n.only_keys({"xyz_m", "abc_deg"});
   Target t;
   t.X_WT = pose_from_xyz_abc_deg(n.at("xyz_m").vec3(), n.at("abc_deg").vec3());
-  if (auto s = n.find("status")) t.status = s->integer();
-  if (auto s = n.find("turn")) t.turn = s->integer();
+  if (auto s = n.find("status")) t.status = static_cast<int>(s->integer(0, 7));
+  if (auto s = n.find("turn")) t.turn = static_cast<int>(s->integer(0, max_turn(nq)));
   return t;
 }
 
@@ -41,7 +42,7 @@ Target read_target(const JsonNode& m, const RobotModel& model, bool with_configu
   const bool joints = m.has("joints_deg"), pose = m.has("pose");
   if (joints == pose) m.fail("give exactly one of joints_deg and pose");
   if (joints) return Target{joints_deg(m.at("joints_deg"), model), std::nullopt, std::nullopt, std::nullopt};
-  return read_pose(m.at("pose"), with_configuration);
+  return read_pose(m.at("pose"), with_configuration, model.nq);
 }
 
 Target read_via(const JsonNode& v, const RobotModel& model) {
@@ -133,7 +134,7 @@ MotionSpec read_motion(const JsonNode& m, const RobotModel& model, const MotionS
     if (auto a = m.find("approx")) spec.approx = read_approx(*a);
     read_speeds(m, spec.speeds, model.nq);
   } else {
-    m.at("type").fail("must be \"PTP\", \"LIN\", \"CIRC\" or \"WAIT\" (got \"" + type + "\")");
+    m.at("type").fail("must be \"PTP\", \"LIN\", \"CIRC\" or \"WAIT\" (got " + quoted_value(type) + ")");
   }
   if (auto bad = validate_motion(model, spec)) fail_at(m, *bad);
   return spec;
@@ -142,7 +143,7 @@ MotionSpec read_motion(const JsonNode& m, const RobotModel& model, const MotionS
 Program read_program(const JsonNode& root, const RobotModel& model) {
   root.only_keys({"format", "name", "start", "settings", "defaults", "motions"});
   if (auto f = root.find("format"); f && f->string() != kFormat)
-    f->fail("unsupported format \"" + f->string() + "\" (this is " + std::string(kFormat) + ")");
+    f->fail("unsupported format " + quoted_value(f->string()) + " (this is " + std::string(kFormat) + ")");
   Program p;
   const JsonNode start = root.at("start");
   start.only_keys({"joints_deg", "pose_name"});
@@ -153,18 +154,23 @@ Program read_program(const JsonNode& root, const RobotModel& model) {
   } else {
     const JsonNode name = start.at("pose_name");
     const auto it = model.poses.find(name.string());
-    if (it == model.poses.end()) name.fail("the model has no pose \"" + name.string() + "\"");
+    if (it == model.poses.end()) name.fail("the model has no pose " + quoted_value(name.string()));
     p.q_start = it->second;
   }
   for (int i = 0; i < model.nq; ++i)
     if (p.q_start[i] < model.limits[i].q_min || p.q_start[i] > model.limits[i].q_max)
       start.fail(model.joint_names[i] + " is outside its position limits");
   if (auto s = root.find("settings")) {
-    s->only_keys({"ipo_cycle_s", "override_pct", "acc_override_pct", "strict"});
+    s->only_keys({"ipo_cycle_s", "override_pct", "acc_override_pct", "strict", "max_motion_cycles",
+                  "max_queued_cycles"});
     if (auto v = s->find("ipo_cycle_s")) p.settings.ipo_cycle = v->number();
     if (auto v = s->find("override_pct")) p.settings.override_speed = v->number() / 100;
     if (auto v = s->find("acc_override_pct")) p.settings.override_acc = v->number() / 100;
     if (auto v = s->find("strict")) p.settings.strict = v->boolean();
+    for (const auto& [key, field] : {std::pair{"max_motion_cycles", &PlannerSettings::max_motion_cycles},
+                                     std::pair{"max_queued_cycles", &PlannerSettings::max_queued_cycles}})
+      if (auto v = s->find(key))
+        p.settings.*field = static_cast<long>(v->integer(1, SpeedRanges::budget_max));
     if (auto bad = validate_settings(p.settings)) fail_at(*s, *bad);
   }
   MotionSpeeds defaults;
@@ -195,11 +201,9 @@ Expected<Program> parse_program(std::string_view text, const std::string& origin
 }
 
 Expected<Program> load_program(const std::string& path, const RobotModel& model) {
-  std::ifstream in(path);
-  if (!in) return Error{path + ": cannot read the file"};
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_program(text.str(), path, model);
+  auto text = read_text_file(path, kMaxProgramFileBytes, "program file");
+  if (!text) return Error{text.error()};
+  return parse_program(*text, path, model);
 }
 
 }  // namespace rds

@@ -9,13 +9,31 @@
 #include "sim/dynamics/backend.hpp"
 #include "sim/dynamics/dynamics_data.hpp"
 #include "sim/kinematics/forward_kinematics.hpp"
+#include "sim/model/validate_model.hpp"
 #include "sim/rcs/fine_interpolation.hpp"
 #include "sim/rcs/validate_motion.hpp"
 
 namespace rds {
 
-int ipo_substeps(double ipo_cycle, double substep_max) {
+int ipo_substeps(double ipo_cycle, double substep_max) {  // check_substep has passed
   return std::max(1, static_cast<int>(std::ceil(ipo_cycle / substep_max - 1e-9)));
+}
+
+std::string check_substep(double ipo_cycle, double substep_max) {
+  using B = SubstepBounds;
+  if (!(substep_max >= B::min && substep_max <= B::max))
+    return format_text("the substep must be in [%g, %g] s", B::min, B::max) +
+           format_text(" (got %g)", substep_max);
+  if (ipo_cycle / substep_max > B::per_cycle)
+    return format_text("an IPO cycle of %g s in substeps of %g s", ipo_cycle, substep_max) +
+           format_text(" would take more than %g substeps per cycle", B::per_cycle);
+  return {};
+}
+
+std::string check_machine_data(const RobotModel& model) {
+  if (auto bad = validate_model(model)) return bad->text();
+  if (auto g = model_gains(model); !g) return g.error();
+  return {};
 }
 
 const char* rrs_status_name(RrsStatus s) {
@@ -40,21 +58,20 @@ const char* rrs_status_name(RrsStatus s) {
 
 Expected<std::unique_ptr<Session>> Session::initialize(RobotModelPtr model, const SessionOptions& o) {
   if (!model) return Error{"INITIALIZE: no robot model"};
+  if (const std::string bad = check_machine_data(*model); !bad.empty())
+    return Error{
+        "INITIALIZE: " + (model->source_file.empty() ? std::string("machine data") : model->source_file) +
+        ": " + bad};
   if (o.dynamics != "ode" && o.dynamics != "reference" && o.dynamics != "none")
     return Error{"INITIALIZE: dynamics must be \"ode\", \"reference\" or \"none\" (got \"" + o.dynamics +
                  "\")"};
   if (auto bad = validate_settings(o.planner)) return Error{"INITIALIZE: " + bad->text()};
-  if (!(o.substep_max > 0) || o.substep_max > 0.1)
-    return Error{"INITIALIZE: substep_max must be in (0, 0.1] s (got " + format_text("%g", o.substep_max) +
-                 ")"};
+  if (const std::string bad = check_substep(o.planner.ipo_cycle, o.substep_max); !bad.empty())
+    return Error{"INITIALIZE: substep_max: " + bad};
   if (!(o.following_error_max >= 0) || !std::isfinite(o.following_error_max))
     return Error{"INITIALIZE: following_error_max must be ≥ 0 rad (0: from the machine data)"};
   std::vector<CascadeGains> gains;
-  if (o.dynamics != "none") {  // a kinematic-only RCS module has no controller
-    auto g = model_gains(*model);
-    if (!g) return Error{"INITIALIZE: " + g.error()};
-    gains = std::move(g).value();
-  }
+  if (o.dynamics != "none") gains = model_gains(*model).value();  // (checked above; none has no controller)
   std::unique_ptr<Session> s(new Session(std::move(model), o, std::move(gains)));
   s->substeps_ = ipo_substeps(o.planner.ipo_cycle, o.substep_max);
   if (const std::string bad = s->make_world(); !bad.empty()) return Error{"INITIALIZE: " + bad};

@@ -34,6 +34,17 @@ const char* rrs_status_name(RrsStatus s);
 
 // Equal control + dynamics substeps of at most substep_max [s] per IPO cycle.
 int ipo_substeps(double ipo_cycle, double substep_max);
+// The substep's range [s] and the most substeps one IPO cycle may take (each GET_NEXT_STEP's work is bounded:
+// one request cannot stall a server). "" when substep_max and ipo_cycle are fine together, else why not.
+struct SubstepBounds {
+  static constexpr double min = 1e-5, max = 0.1;
+  static constexpr int per_cycle = 10000;
+};
+std::string check_substep(double ipo_cycle, double substep_max);
+
+// Every check INITIALIZE runs on machine data — its values (validate_model) and each axis's control design
+// (model_gains) — so `rds model check` can run the same: "" or "<json pointer>: <what>".
+std::string check_machine_data(const RobotModel& model);
 
 // SELECT_TARGET_TYPE (RRS leaves the numbers to the module; these are RDS's). SET_NEXT_TARGET carries joints
 // and/or a pose: which of them counts.
@@ -123,8 +134,8 @@ class Session {
   // The three above in one call: the criteria given in `criterion` get its values and are selected.
   RrsStatus set_flyby_criterion(const Approx& criterion);
   RrsStatus select_target_type(TargetType type, const Target& position = {});  // SELECT_TARGET_TYPE
-  // SELECT_POINT_ACCURACY / SET_POINT_ACCURACY_PARAMETER (window [rad], (0, 0.1]). A stop that does not get
-  // inside its window within settle_timeout_s goes on with warning 106.
+  // SELECT_POINT_ACCURACY / SET_POINT_ACCURACY_PARAMETER (window [rad], [1e-12, 0.1]). A stop that does not
+  // get inside its window within settle_timeout_s goes on with warning 106.
   RrsStatus select_point_accuracy(PointAccuracy accuracy);
   RrsStatus set_point_accuracy_parameter(PointAccuracy accuracy, double window_rad);
   static constexpr double settle_timeout_s = 2.0;
@@ -199,7 +210,9 @@ class Session {
   bool settled();  // in position, or given up after settle_timeout_s (warning 106), for the current stop
   bool read_rcs_data(const std::string& id, RcsParameter& out) const;  // false: no such parameter
   RrsStatus modify_cycle(const std::string& id, double value);
-  RrsStatus set_positive(const char* service, double x, double hi, const char* unit, double& field);
+  RrsStatus modify_budget(const std::string& id, double value);
+  RrsStatus set_in_range(const char* service, double x, double lo, double hi, const char* unit,
+                         double& field);
   RrsStatus set_joint_fractions(const char* service, const VecX& fractions, VecX MotionSpeeds::*each);
   void collect_messages();
   RrsStatus advance(const IpoSample& target, StepOutput& out);

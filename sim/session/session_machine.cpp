@@ -5,8 +5,11 @@
 #include <cstdlib>
 
 #include "sim/control/design.hpp"
+#include "sim/core/input_text.hpp"
 #include "sim/dynamics/dynamics_data.hpp"
+#include "sim/dynamics/state_check.hpp"
 #include "sim/kinematics/forward_kinematics.hpp"
+#include "sim/model/validate_model.hpp"
 #include "sim/rcs/validate_motion.hpp"
 #include "sim/session/session.hpp"
 
@@ -25,12 +28,11 @@ RrsStatus Session::select_dynamics(const std::string& dynamics) {
 
 RrsStatus Session::select_work_frames(const Iso3& X_WB, const Iso3& X_FT) {
   if (auto bad = wrong_state("SELECT_WORK_FRAMES", Needs::Idle)) return *bad;
-  for (const Iso3* X : {&X_WB, &X_FT})
-    if (!X->matrix().allFinite() || (X->linear().transpose() * X->linear() - Mat3::Identity()).norm() > 1e-9)
-      return fail(RrsStatus::InvalidArgument, "SELECT_WORK_FRAMES: frames must be finite rigid transforms");
   auto changed = std::make_shared<RobotModel>(*model_);
   changed->base = X_WB;
   changed->tool = X_FT;
+  if (auto bad = validate_model(*changed))  // the model file's bounds on base and tool
+    return fail(RrsStatus::InvalidArgument, "SELECT_WORK_FRAMES: " + bad->text());
   RobotModelPtr before = model_;
   model_ = std::move(changed);
   if (const std::string bad = remake_world([&] { model_ = before; }); !bad.empty())
@@ -41,8 +43,9 @@ RrsStatus Session::select_work_frames(const Iso3& X_WB, const Iso3& X_FT) {
 }
 
 std::vector<std::string> Session::rcs_parameter_ids() const {
-  std::vector<std::string> ids = {"robot",          "dynamics",         "ipo_cycle_s",  "substep_s",
-                                  "override_speed", "position_cycle_s", "speed_cycle_s"};
+  std::vector<std::string> ids = {"robot",         "dynamics",          "ipo_cycle_s",
+                                  "substep_s",     "override_speed",    "position_cycle_s",
+                                  "speed_cycle_s", "max_motion_cycles", "max_queued_cycles"};
   for (const std::string& axis : model_->joint_names)
     for (const char* p : {".K_PP", ".K_P", ".K_I", ".q_min_rad", ".q_max_rad", ".qd_max_rad_s",
                           ".qdd_max_rad_s2", ".gear_ratio", ".motor_torque_max_Nm"})
@@ -68,6 +71,10 @@ bool Session::read_rcs_data(const std::string& id, RcsParameter& out) const {
     out.contents = num(m.speed_cycle), out.writable = true;
   else if (id == "override_speed")
     out.contents = num(options_.planner.override_speed), out.writable = true;
+  else if (id == "max_motion_cycles")
+    out.contents = std::to_string(options_.planner.max_motion_cycles), out.writable = true;
+  else if (id == "max_queued_cycles")
+    out.contents = std::to_string(options_.planner.max_queued_cycles), out.writable = true;
   else {
     const size_t dot = id.find('.');
     const auto axis = std::find(m.joint_names.begin(), m.joint_names.end(), id.substr(0, dot));
@@ -110,10 +117,9 @@ RrsStatus Session::get_rcs_data(const std::string& id, RcsParameter& out) {
 // while no motion is queued; the arm goes on from its state, payload and wrench kept.
 RrsStatus Session::modify_cycle(const std::string& id, double v) {
   const bool substep = id == "substep_s";
-  if (!(v >= 0 && v <= 0.1) || (substep && !(v > 0)))
-    return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: \"" + id + "\" must be in " +
-                                                (substep ? "(0, 0.1]" : "[0, 0.1] (0: continuous)") + " s");
   if (substep) {
+    if (const std::string bad = check_substep(options_.planner.ipo_cycle, v); !bad.empty())
+      return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: substep_s: " + bad);
     const double before = options_.substep_max;
     options_.substep_max = v;
     if (const std::string bad = remake_world([&] { options_.substep_max = before; }); !bad.empty())
@@ -121,11 +127,27 @@ RrsStatus Session::modify_cycle(const std::string& id, double v) {
     substeps_ = ipo_substeps(options_.planner.ipo_cycle, v);
     return RrsStatus::Ok;
   }
+  if (auto bad = validate_cycle(id.c_str(), v))
+    return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: " + bad->text());
   auto changed = std::make_shared<RobotModel>(*model_);  // the cascade takes its loop cycles from the model
   (id == "position_cycle_s" ? changed->position_cycle : changed->speed_cycle) = v;
   model_ = std::move(changed);
   ik_ = InverseKinematics(model_);
   if (loop_) rebuild_loop(loop_->state());
+  return RrsStatus::Ok;
+}
+
+// The planner's budgets (PlannerSettings), whole numbers, checked as a program's settings are.
+RrsStatus Session::modify_budget(const std::string& id, double v) {
+  PlannerSettings next = options_.planner;
+  if (!(v >= 1 && v <= static_cast<double>(SpeedRanges::budget_max) && v == std::floor(v)))
+    return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: \"" + id + "\" must be a whole number in [1, " +
+                                                std::to_string(SpeedRanges::budget_max) + "]");
+  (id == "max_motion_cycles" ? next.max_motion_cycles : next.max_queued_cycles) = static_cast<long>(v);
+  if (auto bad = validate_settings(next))
+    return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: " + bad->text());
+  options_.planner = next;
+  if (interpolator_) restart_at(last_.q);
   return RrsStatus::Ok;
 }
 
@@ -136,16 +158,19 @@ RrsStatus Session::modify_rcs_data(const std::string& id, const std::string& con
     return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: no parameter \"" + id + "\"");
   if (!current.writable)
     return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: \"" + id + "\" is read-only");
-  char* end = nullptr;
-  const double v = std::strtod(contents.c_str(), &end);
-  if (contents.empty() || *end != '\0' || !std::isfinite(v))
+  const std::optional<double> parsed = parse_decimal(contents);
+  if (!parsed)
     return fail(RrsStatus::InvalidArgument,
-                "MODIFY_RCS_DATA: \"" + id + "\" needs a number, got \"" + contents + "\"");
+                "MODIFY_RCS_DATA: \"" + id + "\" needs a decimal number, got " + quoted_value(contents));
+  const double v = *parsed;
   if (id == "ipo_cycle_s") return set_interpolation_time(v);
   if (id == "override_speed") return set_override_speed(v);
   if (auto bad = wrong_state("MODIFY_RCS_DATA", Needs::Idle)) return *bad;
+  if (id == "max_motion_cycles" || id == "max_queued_cycles") return modify_budget(id, v);
   if (id == "substep_s" || id == "position_cycle_s" || id == "speed_cycle_s") return modify_cycle(id, v);
-  if (!(v > 0)) return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: \"" + id + "\" must be > 0");
+  if (!(v > 0 && v <= MachineBounds::gain))
+    return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: \"" + id + "\" must be in (0, " +
+                                                format_text("%g", MachineBounds::gain) + "]");
   const int k = static_cast<int>(
       std::find(model_->joint_names.begin(), model_->joint_names.end(), id.substr(0, id.find('.'))) -
       model_->joint_names.begin());
@@ -187,8 +212,13 @@ RrsStatus Session::forward_kinematic(const VecX& q, Iso3& X_WT, int& status, int
 
 RrsStatus Session::inverse_kinematic(const Target& pose, const VecX& seed, VecX& q) {
   if (auto bad = wrong_state("GET_INVERSE_KINEMATIC", Needs::Session)) return *bad;
-  if (!pose.X_WT || !pose.X_WT->matrix().allFinite())
-    return fail(RrsStatus::InvalidArgument, "GET_INVERSE_KINEMATIC: needs a finite pose");
+  MotionSpec probe;  // the pose checked as a target is
+  probe.type = MotionType::Lin;
+  probe.target = pose;
+  probe.target.q.reset();
+  if (!pose.X_WT) return fail(RrsStatus::InvalidArgument, "GET_INVERSE_KINEMATIC: needs a pose");
+  if (auto bad = validate_motion(*model_, probe))
+    return fail(RrsStatus::InvalidArgument, "GET_INVERSE_KINEMATIC: " + bad->text());
   if (seed.size() != 0 && (seed.size() != model_->nq || !seed.allFinite()))
     return fail(RrsStatus::InvalidArgument, "GET_INVERSE_KINEMATIC: the seed needs " +
                                                 std::to_string(model_->nq) + " finite joint values");
@@ -209,6 +239,8 @@ RrsStatus Session::set_interpolation_time(double ipo) {
   next.ipo_cycle = ipo;
   if (auto bad = validate_settings(next))
     return fail(RrsStatus::InvalidArgument, "SET_INTERPOLATION_TIME: " + bad->text());
+  if (const std::string bad = check_substep(ipo, options_.substep_max); !bad.empty())
+    return fail(RrsStatus::InvalidArgument, "SET_INTERPOLATION_TIME: " + bad);
   options_.planner = next;
   substeps_ = ipo_substeps(ipo, options_.substep_max);
   if (interpolator_) restart_at(last_.q);
@@ -217,7 +249,8 @@ RrsStatus Session::set_interpolation_time(double ipo) {
 
 RrsStatus Session::set_tcp_wrench(const Vec6& w) {
   if (auto bad = wrong_state("SET_TCP_WRENCH", Needs::Session)) return *bad;
-  if (!w.allFinite()) return fail(RrsStatus::InvalidArgument, "SET_TCP_WRENCH: needs 6 finite values");
+  if (const std::string bad = check_wrench(w); !bad.empty())
+    return fail(RrsStatus::InvalidArgument, "SET_TCP_WRENCH: " + bad);
   tcp_wrench_ = w;
   if (dynamics_) dynamics_->options().tool_wrench = flange_wrench_from_tcp(*model_, w);
   return RrsStatus::Ok;

@@ -11,18 +11,19 @@
 namespace rds {
 namespace {
 
-// "" when x is finite and in (0, hi].
-std::string positive_up_to(const char* service, double x, double hi, const char* unit) {
-  if (std::isfinite(x) && x > 0 && x <= hi) return {};
-  return std::string(service) + ": must be in (0, " + format_text("%g", hi) + "] " + unit + " (got " +
-         format_text("%g", x) + ")";
+// "" when x is finite and in [lo, hi] (the ranges of a program's fields: SpeedRanges).
+std::string in_range(const char* service, double x, double lo, double hi, const char* unit) {
+  if (std::isfinite(x) && x >= lo && x <= hi) return {};
+  return std::string(service) + ": must be in [" + format_text("%g", lo) + ", " + format_text("%g", hi) +
+         "] " + unit + " (got " + format_text("%g", x) + ")";
 }
 
 }  // namespace
 
-RrsStatus Session::set_positive(const char* service, double x, double hi, const char* unit, double& field) {
+RrsStatus Session::set_in_range(const char* service, double x, double lo, double hi, const char* unit,
+                                double& field) {
   if (auto bad = wrong_state(service, Needs::Session)) return *bad;
-  if (const std::string bad = positive_up_to(service, x, hi, unit); !bad.empty())
+  if (const std::string bad = in_range(service, x, lo, hi, unit); !bad.empty())
     return fail(RrsStatus::InvalidArgument, bad);
   field = x;
   return RrsStatus::Ok;
@@ -46,25 +47,26 @@ RrsStatus Session::select_planner(ProfileKind planner) {
 }
 
 RrsStatus Session::set_cartesian_position_speed(double v) {
-  return set_positive("SET_CARTESIAN_POSITION_SPEED", v, SpeedRanges::vel_cp_max, "m/s",
-                      modal_.speeds.vel_cp);
+  return set_in_range("SET_CARTESIAN_POSITION_SPEED", v, SpeedRanges::vel_cp_min, SpeedRanges::vel_cp_max,
+                      "m/s", modal_.speeds.vel_cp);
 }
 RrsStatus Session::set_cartesian_position_acceleration(double a) {
-  return set_positive("SET_CARTESIAN_POSITION_ACCELERATION", a, SpeedRanges::acc_cp_max, "m/s²",
-                      modal_.speeds.acc_cp);
+  return set_in_range("SET_CARTESIAN_POSITION_ACCELERATION", a, SpeedRanges::acc_cp_min,
+                      SpeedRanges::acc_cp_max, "m/s²", modal_.speeds.acc_cp);
 }
 RrsStatus Session::set_cartesian_orientation_speed(double w) {
-  return set_positive("SET_CARTESIAN_ORIENTATION_SPEED", w, SpeedRanges::vel_ori_max, "rad/s",
-                      modal_.speeds.vel_ori);
+  return set_in_range("SET_CARTESIAN_ORIENTATION_SPEED", w, SpeedRanges::vel_ori_min,
+                      SpeedRanges::vel_ori_max, "rad/s", modal_.speeds.vel_ori);
 }
 RrsStatus Session::set_joint_speed_fraction(double f) {
-  const RrsStatus st = set_positive("SET_JOINT_SPEEDS", f, 1.0, "of the limit", modal_.speeds.vel_axis);
+  const RrsStatus st = set_in_range("SET_JOINT_SPEEDS", f, SpeedRanges::fraction_min, 1.0, "of the limit",
+                                    modal_.speeds.vel_axis);
   if (st == RrsStatus::Ok) modal_.speeds.vel_axis_each.resize(0);  // one value for all axes again
   return st;
 }
 RrsStatus Session::set_joint_acceleration_fraction(double f) {
-  const RrsStatus st =
-      set_positive("SET_JOINT_ACCELERATIONS", f, 1.0, "of the limit", modal_.speeds.acc_axis);
+  const RrsStatus st = set_in_range("SET_JOINT_ACCELERATIONS", f, SpeedRanges::fraction_min, 1.0,
+                                    "of the limit", modal_.speeds.acc_axis);
   if (st == RrsStatus::Ok) modal_.speeds.acc_axis_each.resize(0);
   return st;
 }
@@ -92,8 +94,8 @@ RrsStatus Session::set_joint_jerks(const VecX& f) {
 }
 
 RrsStatus Session::set_override_speed(double f) {
-  const RrsStatus st =
-      set_positive("SET_OVERRIDE_SPEED", f, 1.0, "(fraction)", options_.planner.override_speed);
+  const RrsStatus st = set_in_range("SET_OVERRIDE_SPEED", f, SpeedRanges::fraction_min, 1.0, "(fraction)",
+                                    options_.planner.override_speed);
   if (st == RrsStatus::Ok && interpolator_) interpolator_->set_override_speed(f);
   return st;
 }
@@ -236,7 +238,8 @@ RrsStatus Session::set_point_accuracy_parameter(PointAccuracy a, double window) 
   if (a != PointAccuracy::Coarse && a != PointAccuracy::Fine)
     return fail(RrsStatus::InvalidArgument,
                 "SET_POINT_ACCURACY_PARAMETER: a window for 1 (coarse) or 2 (fine)");
-  return set_positive("SET_POINT_ACCURACY_PARAMETER", window, 0.1, "rad", window_[static_cast<int>(a)]);
+  return set_in_range("SET_POINT_ACCURACY_PARAMETER", window, 1e-12, 0.1, "rad",
+                      window_[static_cast<int>(a)]);
 }
 
 RrsStatus Session::set_next_target(int target_id, const Target& given) {

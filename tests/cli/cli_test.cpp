@@ -61,7 +61,7 @@ TEST(Cli, ModelCheckBadFileExits2WithPointer) {
   }
   const CliRun r = rds("model check " + path);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "error: " + path + ": /joints/1/link/mass_kg: must be > 0, got -3\n");
+  EXPECT_EQ(r.err, "error: " + path + ": /joints/1/link/mass_kg: must be in [0.001, 100000] kg, got -3\n");
   EXPECT_TRUE(r.out.empty());
 }
 
@@ -151,16 +151,19 @@ TEST(Cli, MisuseExits2WithOneLine) {
   };
   const Case cases[] = {
       {"fk " + kPuma + " --q 1,2,3,4,5", "error: --q: expected 6 values, got 5\n"},
-      {"fk " + kPuma + " --q 1,2,nan,4,5,6", "error: --q: \"nan\" is not a finite number\n"},
+      {"fk " + kPuma + " --q 1,2,nan,4,5,6",
+       "error: --q: \"nan\" is not a finite decimal number (expected comma-separated numbers)\n"},
       {"fk " + kPuma + " --q 1,2,x,4,5,6",
-       "error: --q: \"x\" is not a number (expected comma-separated numbers)\n"},
-      {"fk --model nope.json --q 0", "error: nope.json: cannot open model file\n"},
+       "error: --q: \"x\" is not a finite decimal number (expected comma-separated numbers)\n"},
+      {"fk --model nope.json --q 0",
+       "error: nope.json: cannot open the model file: No such file or directory\n"},
       {"fk " + kPuma + " --pose nowhere",
        "error: --pose: model puma560 has no pose \"nowhere\" (it has: qn, qr, qs, qz)\n"},
       {"ik " + kPuma + " --position 1,2 --abc-deg 0,0,0", "error: --position: expected 3 values, got 2\n"},
       {"ik " + kPuma + " --position 0.5,0,0.5 --abc-deg 0,0,0 --status 9",
        "error: --status: must be 0..7 (3 bits), got 9\n"},
-      {"fd " + kPuma + " --pose qn --tau 1,1,1,1,1,inf", "error: --tau: \"inf\" is not a finite number\n"},
+      {"fd " + kPuma + " --pose qn --tau 1,1,1,1,1,inf",
+       "error: --tau: \"inf\" is not a finite decimal number (expected comma-separated numbers)\n"},
       {"id " + kPuma + " --pose qn --fext 1,2,3", "error: --fext: expected 6 values, got 3\n"},
   };
   for (const Case& c : cases) {
@@ -320,7 +323,7 @@ TEST(Cli, PlanBadAndRefusedPrograms) {
                          "approx": {"dis_m": 0}}]})");
   const CliRun bad = rds("plan " + kPuma + " --program " + path);
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_EQ(bad.err, "error: " + path + ": /motions/0/approx/dis_m: must be in (0, 10] m (got 0)\n");
+  EXPECT_EQ(bad.err, "error: " + path + ": /motions/0/approx/dis_m: must be in [1e-06, 10] m (got 0)\n");
   EXPECT_TRUE(bad.out.empty());
   write(R"({"start": {"joints_deg": [10, 50, -135, 15, 40, -15]},
             "motions": [{"type": "PTP", "joints_deg": [0, 30, 0, 0, 30, 0]},

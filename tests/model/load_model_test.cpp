@@ -69,9 +69,9 @@ TEST(LoadModel, WrongType) {
 TEST(LoadModel, NonPositiveMass) {
   auto j = puma_json();
   j["joints"][1]["link"]["mass_kg"] = -1.0;
-  expect_error(j, {"/joints/1/link/mass_kg: must be > 0"});
+  expect_error(j, {"/joints/1/link/mass_kg: must be in [0.001, 100000] kg, got "});
   j["joints"][1]["link"]["mass_kg"] = 0;
-  expect_error(j, {"/joints/1/link/mass_kg: must be > 0"});
+  expect_error(j, {"/joints/1/link/mass_kg: must be in [0.001, 100000] kg, got "});
 }
 
 TEST(LoadModel, InertiaNotPositiveDefinite) {
@@ -99,7 +99,7 @@ TEST(LoadModel, LimitsMinAboveMax) {
   expect_error(j, {"/joints/4/limits/position_deg: min must be < max, got [100, -100]"});
   j = puma_json();
   j["joints"][4]["limits"]["velocity_deg_s"] = 0;
-  expect_error(j, {"/joints/4/limits/velocity_deg_s: must be > 0"});
+  expect_error(j, {"/joints/4/limits/velocity_deg_s: must be in [0.0001, 100000] deg/s, got 0"});
 }
 
 TEST(LoadModel, NonFiniteNumbers) {
@@ -110,7 +110,9 @@ TEST(LoadModel, NonFiniteNumbers) {
   text.replace(text.find(key), key.size(), "\"d_m\":1e999");
   const auto m = load_model_json(text, "inf.json");
   ASSERT_FALSE(m.ok());
-  EXPECT_EQ(m.error(), "inf.json: invalid JSON: number overflow parsing '1e999' (numbers must be finite)");
+  EXPECT_EQ(m.error().rfind("inf.json: line 1, column ", 0), 0u) << m.error();
+  EXPECT_NE(m.error().find(": invalid JSON: number overflow parsing '1e999' (numbers must be finite)"),
+            std::string::npos);
   const auto nan = load_model_json("{\"format\": NaN}", "nan.json");
   ASSERT_FALSE(nan.ok());
   EXPECT_NE(nan.error().find("nan.json: line 1, column"), std::string::npos) << nan.error();
@@ -131,10 +133,10 @@ TEST(LoadModel, UnknownFieldIsATypo) {
 TEST(LoadModel, CoulombSigns) {
   auto j = puma_json();
   j["joints"][0]["drive"]["coulomb_friction_motor_Nm"]["negative"] = 0.4;
-  expect_error(j, {"/joints/0/drive/coulomb_friction_motor_Nm/negative: must be <= 0"});
+  expect_error(j, {"/joints/0/drive/coulomb_friction_motor_Nm/negative: must be in [-10000, 0] N·m"});
   j = puma_json();
   j["joints"][0]["drive"]["gear_ratio"] = 0;
-  expect_error(j, {"/joints/0/drive/gear_ratio: must not be 0"});
+  expect_error(j, {"/joints/0/drive/gear_ratio: its magnitude must be in [0.01, 10000]"});
 }
 
 TEST(LoadModel, PosesWithinLimitsAndSized) {
@@ -167,7 +169,7 @@ TEST(LoadModel, ControlSection) {
   EXPECT_DOUBLE_EQ(*(*m)->control[0].n_T, 10.0);  // from the shipped file
   EXPECT_FALSE((*m)->control[1].has_gains);
   j["joints"][1]["control"]["zeta"] = 1.5;
-  expect_error(j, {"/joints/1/control/zeta: must lie in (0, 1], got 1.5"});
+  expect_error(j, {"/joints/1/control/zeta: must be in (0, 1], got 1.5"});
   j["joints"][1]["control"] = {{"gains", {{"K_PP_per_s", 10}, {"K_P_Nms_per_rad", 0.01}}}};
   expect_error(j, {"/joints/1/control/gains: missing required field \"K_I_per_s\""});
 }
@@ -180,7 +182,7 @@ TEST(LoadModel, ControllerCycles) {
   EXPECT_DOUBLE_EQ((*m)->position_cycle, 0.001);
   EXPECT_DOUBLE_EQ((*m)->speed_cycle, 0.000125);
   j["controller"]["speed_cycle_s"] = -1;
-  expect_error(j, {"/controller/speed_cycle_s: must be >= 0"});
+  expect_error(j, {"/controller/speed_cycle_s: must be in [0, 0.1] s (0: continuous), got"});
 }
 
 TEST(LoadModel, AnyJointCount) {
@@ -198,7 +200,7 @@ TEST(LoadModel, AnyJointCount) {
 TEST(LoadModel, MissingFileAndFormat) {
   const auto m = load_model_file("/nonexistent/robot.json");
   ASSERT_FALSE(m.ok());
-  EXPECT_EQ(m.error(), "/nonexistent/robot.json: cannot open model file");
+  EXPECT_EQ(m.error(), "/nonexistent/robot.json: cannot open the model file: No such file or directory");
   auto j = puma_json();
   j["format"] = "rds-model/9";
   expect_error(j, {"/format: unsupported format \"rds-model/9\""});

@@ -229,7 +229,8 @@ TEST_F(FlybyTest, ARefusedMotionLeavesTheInterpolatorUsable) {
   nan.speeds.vel_cp = std::nan("");
   EXPECT_FALSE(ip.add(nan));
   EXPECT_EQ(ip.messages().back().code, RcsCode::InvalidRequest);
-  EXPECT_NE(ip.messages().back().text.find("vel_cp: must be in (0, 10] m/s (got nan)"), std::string::npos)
+  EXPECT_NE(ip.messages().back().text.find("vel_cp: must be in [0.0001, 10] m/s (got nan)"),
+            std::string::npos)
       << ip.messages().back().text;
   MotionSpec typo = lin(shifted(Vec3(0, 0.1, 0)));
   typo.speeds.vel_cp = 1e9;

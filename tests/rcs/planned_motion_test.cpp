@@ -48,9 +48,15 @@ TEST_F(PlannedMotionTest, TargetsBeyondLimitsOrReachAreRefusedNamingMotionAndAxi
   far.target.X_WT = shifted(Vec3(2, 0, 0));
   EXPECT_FALSE(plan(far, q0));
   EXPECT_EQ(messages.back().code, RcsCode::TargetOutOfReach);
-  EXPECT_FALSE(plan(lin(shifted(Vec3(1.5, 0, 0))), q0));  // the line leaves the workspace on its way
-  EXPECT_EQ(messages.back().code, RcsCode::PathOutOfReach);
-  EXPECT_NE(messages.back().text.find("motion 1 (LIN): "), std::string::npos);
+  // An unreachable LIN end is refused before its path is walked (a 1e4 m line would be 2.8e6 samples).
+  EXPECT_FALSE(plan(lin(shifted(Vec3(1.5, 0, 0))), q0));
+  EXPECT_EQ(messages.back().code, RcsCode::TargetOutOfReach);
+  EXPECT_NE(messages.back().text.find("motion 1 (LIN): target pose"), std::string::npos)
+      << messages.back().text;
+  // Both ends reachable, the arc between them not: refused at its first sample out of reach.
+  EXPECT_FALSE(plan(circ(shifted(Vec3(0.9, 0.1, 0)).translation(), shifted(Vec3(0, 0.2, 0))), q0));
+  EXPECT_EQ(messages.back().code, RcsCode::PathOutOfReach) << messages.back().text;
+  EXPECT_NE(messages.back().text.find("motion 1 (CIRC): "), std::string::npos);
   EXPECT_NE(messages.back().text.find(" at t = "), std::string::npos) << messages.back().text;
 }
 

@@ -79,10 +79,10 @@ TEST_F(ProgramJson, ShippedExamplesLoad) {
 TEST_F(ProgramJson, BadProgramsNameTheirPointer) {
   auto j = program();
   j["motions"][1]["approx"]["dis_m"] = -0.01;
-  expect_error(j, "/motions/1/approx/dis_m: must be in (0, 10] m (got -0.01)");
+  expect_error(j, "/motions/1/approx/dis_m: must be in [1e-06, 10] m (got -0.01)");
   j = program();
   j["motions"][1]["vel_cp"] = 1e9;
-  expect_error(j, "/motions/1/vel_cp: must be in (0, 10] m/s (got 1e+09)");
+  expect_error(j, "/motions/1/vel_cp: must be in [0.0001, 10] m/s (got 1e+09)");
   j = program();
   j["motions"][0]["approx"] = {{"dis_m", 0.01}};
   expect_error(j, "/motions/0/approx: a PTP flies by with ptp_pct (C_PTP)");
@@ -104,10 +104,10 @@ TEST_F(ProgramJson, BadProgramsNameTheirPointer) {
   expect_error(j, "/motions/0: give exactly one of joints_deg and pose");
   j = program();
   j["motions"][3]["pose"]["status"] = 9;
-  expect_error(j, "/motions/3/pose/status: must be 0..7");
+  expect_error(j, "/motions/3/pose/status: must be an integer in 0..7, got 9");
   j = program();
   j["settings"]["override_pct"] = 0;
-  expect_error(j, "/settings/override_pct: must be in (0, 100] % (got 0)");
+  expect_error(j, "/settings/override_pct: must be in [1, 100] % (got 0)");
   j = program();
   j["defaults"]["planner"] = "fast";
   expect_error(j, "/defaults/planner: must be \"smooth\" or \"ramp\"");
@@ -119,7 +119,7 @@ TEST_F(ProgramJson, BadProgramsNameTheirPointer) {
   expect_error(j, "/motions: a program needs at least one motion");
   j = program();
   j["motions"][0]["vel_axis_pct"] = {100, 50, 100, 100, 120, 100};
-  expect_error(j, "/motions/0/vel_axis_pct/4: must be in (0, 100] % (got 120)");
+  expect_error(j, "/motions/0/vel_axis_pct/4: must be in [1, 100] % (got 120)");
   j["motions"][0]["vel_axis_pct"] = {100, 50};
   expect_error(j, "/motions/0/vel_axis_pct: expected 6 numbers, got 2");
   j = program();
@@ -127,7 +127,8 @@ TEST_F(ProgramJson, BadProgramsNameTheirPointer) {
   expect_error(j, "/motions/4/s: must be in [0, 3600] s (got -1)");
   const auto syntax = parse_program("{\"start\": ", "bad.json", *m);
   EXPECT_EQ(syntax.error().rfind("bad.json: ", 0), 0u) << syntax.error();
-  EXPECT_EQ(load_program("/nonexistent.json", *m).error(), "/nonexistent.json: cannot read the file");
+  EXPECT_EQ(load_program("/nonexistent.json", *m).error(),
+            "/nonexistent.json: cannot open the program file: No such file or directory");
 }
 
 }  // namespace

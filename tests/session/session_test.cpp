@@ -193,7 +193,7 @@ TEST_F(SessionTest, OutOfRangeServiceArgumentsAreErrors) {
   EXPECT_EQ(s->set_flyby_criterion(Approx{}), RrsStatus::InvalidArgument);
   EXPECT_EQ(s->select_motion_type(MotionType::Wait), RrsStatus::InvalidArgument);
   EXPECT_EQ(s->message_count(), 9);
-  EXPECT_EQ(s->get_message()->text, "SET_CARTESIAN_POSITION_SPEED: must be in (0, 10] m/s (got 1e+09)");
+  EXPECT_EQ(s->get_message()->text, "SET_CARTESIAN_POSITION_SPEED: must be in [0.0001, 10] m/s (got 1e+09)");
   // Still usable, and the bad values changed nothing: the LIN runs at the default 0.3 m/s.
   ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
   EXPECT_EQ(s->select_motion_type(MotionType::Lin), RrsStatus::Ok);
@@ -279,7 +279,7 @@ TEST_F(SessionTest, MachineDataByParameterIdResetAndTerminate) {
   auto s = open("ode");
   ASSERT_TRUE(s);
   const std::vector<std::string> ids = s->rcs_parameter_ids();
-  EXPECT_EQ(ids.size(), 7u + 6 * 9);
+  EXPECT_EQ(ids.size(), 9u + 6 * 9);
   Session::RcsParameter p;
   for (const std::string& id : ids) EXPECT_EQ(s->get_rcs_data(id, p), RrsStatus::Ok) << id;
   ASSERT_EQ(s->get_rcs_data("A2.K_PP", p), RrsStatus::Ok);
@@ -461,7 +461,7 @@ TEST_F(SessionTest, PerAxisJointSpeedsAndAccelerations) {
   EXPECT_EQ(s->set_joint_accelerations(f), RrsStatus::InvalidArgument);
   EXPECT_NE(s->get_message()->text.find("needs one value or 6"), std::string::npos);
   EXPECT_EQ(s->get_message()->text,
-            "SET_JOINT_ACCELERATIONS: acc_axis_pct/2: must be in (0, 100] % (got 150)");
+            "SET_JOINT_ACCELERATIONS: acc_axis_pct/2: must be in [1, 100] % (got 150)");
 }
 
 }  // namespace
