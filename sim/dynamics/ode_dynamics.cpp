@@ -81,9 +81,10 @@ OdeDynamics::~OdeDynamics() {
 }
 
 Expected<std::unique_ptr<OdeDynamics>> OdeDynamics::create(RobotModelPtr model, const OdeOptions& options) {
-  if (!(options.max_step > 0) || !(options.erp > 0 && options.erp <= 1) || !(options.cfm >= 0) ||
-      options.quickstep_iterations < 1)
-    return Error{"ODE options: need max_step > 0, 0 < erp <= 1, cfm >= 0, quickstep_iterations >= 1"};
+  if (!(options.max_step >= OdeOptions::max_step_min && options.max_step <= 1) ||
+      !(options.erp > 0 && options.erp <= 1) || !(options.cfm >= 0) || options.quickstep_iterations < 1)
+    return Error{
+        "ODE options: need max_step in [1e-6, 1] s, 0 < erp <= 1, cfm >= 0, quickstep_iterations >= 1"};
   ensure_ode_ready();
   std::unique_ptr<OdeDynamics> d(new OdeDynamics(std::move(model), options));
   try {
@@ -312,7 +313,13 @@ Status OdeDynamics::step(RobotState& s, const VecX& tau, double dt) {
     return st;
   ensure_ode_ready();
   const uint64_t saturated = apply_motor_torque_limit(*model_, tau, tau_applied_);
-  const int steps = std::max(1, static_cast<int>(std::ceil(dt / ode_.max_step - 1e-9)));
+  const double n = std::ceil(dt / ode_.max_step - 1e-9);  // a step's work is bounded: never cast a huge n
+  if (!(n <= kMaxSubsteps)) {
+    message_ = "at t = " + std::to_string(s.time) + " s: a step of " + std::to_string(dt) + " s would take " +
+               std::to_string(n) + " ODE substeps (at most " + std::to_string(kMaxSubsteps) + ")";
+    return Status::InvalidInput;
+  }
+  const int steps = std::max(1, static_cast<int>(n));
   try {
     if (!in_sync_ || s.time != last_.time || s.q != last_.q || s.qd != last_.qd) place(s.q, s.qd);
     in_sync_ = false;

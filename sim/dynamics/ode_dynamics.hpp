@@ -25,13 +25,15 @@ struct OdeOptions {
   enum class Stepper { Step, QuickStep };
   Stepper stepper = Stepper::Step;  // dWorldStep (direct LCP) or dWorldQuickStep (iterative)
   int quickstep_iterations = 50;
-  double max_step = 2.5e-4;  // [s] largest ODE substep (docs/dynamics.md: accuracy vs step)
-  double erp = 0.2;          // constraint error reduction
-  double cfm = 1e-10;        // constraint force mixing
+  double max_step = 2.5e-4;  // [s] largest ODE substep (docs/dynamics.md: accuracy vs step), ≥ max_step_min
+  static constexpr double max_step_min = 1e-6;
+  double erp = 0.2;    // constraint error reduction
+  double cfm = 1e-10;  // constraint force mixing
 };
 
 class OdeDynamics final : public Dynamics {
  public:
+  static constexpr double kMaxSubsteps = 1e5;  // ODE substeps one step() may take (bounded work per call)
   // Builds the world; fails with a message naming the link when ODE cannot take the model.
   static Expected<std::unique_ptr<OdeDynamics>> create(RobotModelPtr model, const OdeOptions& options = {});
   ~OdeDynamics() override;

@@ -169,12 +169,13 @@ class DomBuilder {
     key_ = std::move(k);
     return true;
   }
-  bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& e) {
+  bool parse_error(std::size_t position, const std::string& token, const nlohmann::detail::exception& e) {
     position_ = position;
+    token_size_ = token.size();
     message_ = e.what();
     return false;
   }
-  size_t position_ = 0;
+  size_t position_ = 0, token_size_ = 0;  // where the parser stopped, after the token it stopped at
   std::string message_;
 
  private:
@@ -232,9 +233,13 @@ nlohmann::json parse_json_text(std::string_view text, const std::string& origin)
       what = what.substr(pos);
       break;
     }
-  if (what.rfind("number overflow", 0) == 0) what += " (numbers must be finite)";
-  throw std::runtime_error(origin + ": " + line_column(text, b.position_ == 0 ? 0 : b.position_ - 1) +
-                           ": invalid JSON: " + one_line(what, 300));
+  // A syntax error at the character it stopped at; a number too large at the number's first digit.
+  size_t at = b.position_ == 0 ? 0 : b.position_ - 1;
+  if (what.rfind("number overflow", 0) == 0) {
+    what += " (numbers must be finite)";
+    at = b.position_ >= b.token_size_ ? b.position_ - b.token_size_ : 0;
+  }
+  throw std::runtime_error(origin + ": " + line_column(text, at) + ": invalid JSON: " + one_line(what, 300));
 }
 
 std::string located_message(const std::string& origin, const JsonError& e) {

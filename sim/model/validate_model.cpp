@@ -33,8 +33,8 @@ Problem magnitude(const std::string& field, double x, double hi, const char* uni
 }
 
 Problem vec_within(const std::string& field, const Vec3& v, double hi, const char* unit) {
-  if (v.allFinite() && v.norm() <= hi) return std::nullopt;
-  return FieldProblem{field, "must be at most " + num(hi) + " " + unit + " long, got " + num(v.norm())};
+  if (v.allFinite() && v.stableNorm() <= hi) return std::nullopt;  // (stableNorm: 1e300 is not inf)
+  return FieldProblem{field, "must be at most " + num(hi) + " " + unit + " long, got " + num(v.stableNorm())};
 }
 
 Problem check_limits(const std::string& at, const JointLimits& l) {
