@@ -36,7 +36,12 @@ std::string num(double v) {
 
 std::string escape(const std::string& s) {
   std::string o;
-  for (char c : s) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+  for (char c : s)  // (control characters are not XML: a model name with one must not break the plot)
+    o += c == '<'                               ? "&lt;"
+         : c == '>'                             ? "&gt;"
+         : c == '&'                             ? "&amp;"
+         : static_cast<unsigned char>(c) < 0x20 ? std::string("?")
+                                                : std::string(1, c);
   return o;
 }
 
