@@ -113,8 +113,8 @@ VecX joint_vector(const RobotModel& model, const std::string& q_text, const std:
     if (it == model.poses.end()) {
       std::string names;
       for (const auto& [name, q] : model.poses) names += (names.empty() ? "" : ", ") + name;
-      throw UsageError("--pose: model " + model.name + " has no pose \"" + pose_name +
-                       "\" (it has: " + names + ")");
+      throw UsageError("--pose: model " + model.name + " has no pose " + quoted_value(pose_name) +
+                       " (it has: " + names + ")");
     }
     return it->second;
   }

@@ -27,8 +27,10 @@ Expected<std::string> read_text_file(const std::string& path, size_t max_bytes, 
 std::optional<double> parse_decimal(std::string_view text);
 
 // `text` with control characters escaped (\n, \t, \r, \xNN) and cut to max_bytes (with "…" after the
-// cut, on a UTF-8 character boundary): safe to put on one line of a message.
-std::string one_line(std::string_view text, size_t max_bytes = 2000);
+// cut, on a UTF-8 character boundary): safe to put on one line of a message. A message is at most
+// kMaxMessageBytes (a 100 000-character key must not become a 100 000-character error line).
+inline constexpr size_t kMaxMessageBytes = 1000;
+std::string one_line(std::string_view text, size_t max_bytes = kMaxMessageBytes);
 
 // A user's value as a message quotes it: "\"" + one_line(text, 80) + "\"".
 std::string quoted_value(std::string_view text);

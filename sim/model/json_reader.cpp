@@ -243,7 +243,9 @@ nlohmann::json parse_json_text(std::string_view text, const std::string& origin)
 }
 
 std::string located_message(const std::string& origin, const JsonError& e) {
-  return one_line(origin + ": " + (e.pointer().empty() ? std::string("/") : e.pointer()) + ": " + e.what());
+  // The pointer is cut on its own, so a 100 000-character key still leaves room for what is wrong.
+  const std::string pointer = e.pointer().empty() ? std::string("/") : one_line(e.pointer(), 300);
+  return one_line(origin + ": " + pointer + ": " + e.what());
 }
 
 }  // namespace rds
