@@ -48,9 +48,10 @@ void run_design(const Args& a) {
   if (a.axis < 0 || a.axis > m->nq)
     throw UsageError("--axis: must be 1.." + std::to_string(m->nq) + ", got " + std::to_string(a.axis));
   // Given values in the model file's ranges (validate_model), named by their flag.
-  for (const auto& [flag, v, lo, hi] :
-       {std::tuple{"--zeta", a.zeta, 0.0, 1.0}, std::tuple{"--nT", a.n_T, 0.5, MachineBounds::n_T},
-        std::tuple{"--sp", a.s_p, 0.0, MachineBounds::s_p}})
+  if (!std::isnan(a.zeta) && !(a.zeta >= MachineBounds::zeta_min && a.zeta <= 1))
+    throw UsageError(format_text("--zeta: must be in [%g, 1], got %g", MachineBounds::zeta_min, a.zeta));
+  for (const auto& [flag, v, lo, hi] : {std::tuple{"--nT", a.n_T, 0.5, MachineBounds::n_T},
+                                        std::tuple{"--sp", a.s_p, 0.0, MachineBounds::s_p}})
     if (!std::isnan(v) && !(v > lo && v <= hi))
       throw UsageError(std::string(flag) + format_text(": must be in (%g, %g], got %g", lo, hi, v));
   const DesignOverride choice{a.zeta, a.n_T, a.s_p};
@@ -76,7 +77,7 @@ void add_design_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("design", "cascade-control design of the paper's section 4.1, per axis");
   sub->add_option("--model", a->model, "robot model file")->required();
   sub->add_option("--axis", a->axis, "one axis, 1..n (default: all)");
-  sub->add_option("--zeta", a->zeta, "speed-loop damping ζ in (0, 1] (default: model file, else 0.5)");
+  sub->add_option("--zeta", a->zeta, "speed-loop damping ζ in [0.01, 1] (default: model file, else 0.5)");
   sub->add_option("--nT", a->n_T, "pole-distance factor n_T > 0.5, eq. (12)");
   sub->add_option("--sp", a->s_p, "real position-loop pole s_p in (0, K_I) [1/s]");
   sub->add_option("--inertia", a->inertia, "home (motor + link at home, default) or motor")

@@ -3,6 +3,7 @@
 
 #include "client_cpp/cli/cli_util.hpp"
 #include "client_cpp/cli/commands.hpp"
+#include "sim/core/input_text.hpp"
 #include "sim/core/pose.hpp"
 #include "sim/kinematics/forward_kinematics.hpp"
 #include "sim/kinematics/inverse_kinematics.hpp"
@@ -100,8 +101,12 @@ void run_ik(const Args& a) {
   if (!r.note.empty()) out["ik_note"] = r.note;
   if (!ik.has_closed_form()) out["note"] = ik.closed_form_note();
   print_json(out);
-  if (r.solutions.empty())
-    throw std::runtime_error("ik: " + r.error);  // a valid question without an answer: exit 1
+  if (r.solutions.empty()) {  // a valid question without an answer: exit 1, naming the question
+    std::string asked = "--position " + one_line(a.position, 80) + " --abc-deg " + one_line(a.abc_deg, 80);
+    if (a.status_given) asked += " --status " + std::to_string(a.status);
+    if (a.turn_given) asked += " --turn " + std::to_string(a.turn);
+    throw std::runtime_error("ik: " + r.error + " for " + asked);
+  }
 }
 
 CLI::App* model_option(CLI::App* sub, Args& a) {

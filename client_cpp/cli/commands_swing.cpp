@@ -38,7 +38,7 @@ void write_csv_row(std::ostream& csv, const RobotState& s) {
 void run_swing(const Args& a) {
   RobotModelPtr m = load_model_or_throw(a.model);
   if (!a.gravity.empty()) m = with_gravity(m, parse_vec3(a.gravity, "--gravity"));
-  if (!(a.duration > 0) || a.duration > 1e6) throw UsageError("--duration: must be in (0, 1e6] s");
+  if (!(a.duration >= 1e-6) || a.duration > 1e6) throw UsageError("--duration: must be in [1e-6, 1e6] s");
   if (!(a.dt >= 1e-6) || a.dt > a.duration) throw UsageError("--dt: must be in [1e-6 s, duration]");
   if (!(a.ode_step >= 1e-6) || a.ode_step > a.dt) throw UsageError("--ode-step: must be in [1e-6 s, dt]");
   if (!(a.max_steps >= 1) || a.max_steps > 1e10) throw UsageError("--max-steps: must be in [1, 1e10]");

@@ -91,7 +91,7 @@ Problem check_drive(const std::string& at, const DriveParams& d) {
 
 Problem check_control(const std::string& at, const AxisControl& c) {
   Problem e;
-  if (c.zeta && (e = range(at + "/zeta", *c.zeta, 0, 1, ""))) return e;
+  if (c.zeta && (e = range(at + "/zeta", *c.zeta, B::zeta_min, 1, "", 1, true))) return e;
   if (c.n_T && (e = range(at + "/n_T", *c.n_T, 0.5, B::n_T, ""))) return e;
   if (c.s_p && (e = range(at + "/s_p_per_s", *c.s_p, 0, B::s_p, "1/s"))) return e;
   if (!c.has_gains) return e;

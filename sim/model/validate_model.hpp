@@ -26,6 +26,7 @@ struct MachineBounds {
   static constexpr double friction = 1e4;  // viscous [N·m·s/rad], Coulomb [N·m], motor side
   static constexpr double torque_min = 1e-6, torque = 1e5;              // motor torque limit [N·m]
   static constexpr double time_constant_min = 1e-6, time_constant = 1;  // current loop PT1 [s]
+  static constexpr double zeta_min = 0.01;                              // speed-loop damping, [0.01, 1]
   static constexpr double n_T = 1000, s_p = 1e5, gain = 1e9;            // design choices, explicit gains
   static constexpr double cycle = 0.1;  // position / speed loop sampling period [s] (0 = continuous)
 };

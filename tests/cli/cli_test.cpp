@@ -225,7 +225,7 @@ TEST(Cli, SwingSummaryAndTrace) {
     EXPECT_NEAR(ref.json()["final"]["q"][i].get<double>(), j["final"]["q"][i].get<double>(), 2e-3);
   const CliRun bad = rds("swing --model models/planar2.json --q0 0,0 --duration -1");
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_EQ(bad.err, "error: --duration: must be in (0, 1e6] s\n");
+  EXPECT_EQ(bad.err, "error: --duration: must be in [1e-6, 1e6] s\n");
 }
 
 TEST(Cli, DesignFromTheCommandLineAndFromModelGains) {

@@ -169,7 +169,7 @@ TEST(LoadModel, ControlSection) {
   EXPECT_DOUBLE_EQ(*(*m)->control[0].n_T, 10.0);  // from the shipped file
   EXPECT_FALSE((*m)->control[1].has_gains);
   j["joints"][1]["control"]["zeta"] = 1.5;
-  expect_error(j, {"/joints/1/control/zeta: must be in (0, 1], got 1.5"});
+  expect_error(j, {"/joints/1/control/zeta: must be in [0.01, 1], got 1.5"});
   j["joints"][1]["control"] = {{"gains", {{"K_PP_per_s", 10}, {"K_P_Nms_per_rad", 0.01}}}};
   expect_error(j, {"/joints/1/control/gains: missing required field \"K_I_per_s\""});
 }
