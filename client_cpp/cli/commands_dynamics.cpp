@@ -68,6 +68,12 @@ void run_fd(const Args& a) {
   Setup s = setup(a);
   const VecX qd = joint_input(*s.model, a.qd, "--qd", JointInput::Qd),
              tau = joint_input(*s.model, a.tau, "--tau", JointInput::Tau, true);
+  if (a.backend == "ode")  // its hard stops sit at the position limits: beyond them there is no free motion
+    for (int i = 0; i < s.model->nq; ++i)
+      if (s.q[i] < s.model->limits[i].q_min || s.q[i] > s.model->limits[i].q_max)
+        throw UsageError("--q: axis " + s.model->joint_names[i] +
+                         " is outside its position limits, where the ode backend has its end stops (the "
+                         "reference backend computes there)");
   auto backend = make_dynamics(a.backend, s.model);
   if (!backend) throw UsageError("--backend: " + backend.error());
   Dynamics& dyn = *backend.value();
