@@ -8,8 +8,9 @@
 //  2. exit 0: stdout is JSON without any null (nlohmann prints NaN and inf as null), every number finite;
 //     no stderr line starts with "error:";
 //  3. exit 1 or 2: stderr is exactly one line (after a trailing newline is stripped) that starts with
-//     "error: ", names the mutated file (file variants) or the mutated flag (flag variants) and has at most
-//     kMaxErrorLine characters; stdout, if any, is JSON without null;
+//     "error: ", names the mutated file (or, when a mutated model no longer fits the valid program, the
+//     program it refuses) or the mutated flag (flag variants) and has at most kMaxErrorLine
+//     characters; stdout, if any, is JSON without null;
 //  4. rds plan exit 0: "ok" true, one entry per motion of the (mutated) program, in order, end_s >= start_s,
 //     and every motion executed: at the CSV row t = end_s of a motion that is not a fly-by the command is at
 //     its target (joints within 1e-6 rad, TCP position within 1e-6 m); a WAIT lasts [s, s + ipo_cycle_s];
