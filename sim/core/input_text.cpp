@@ -82,7 +82,10 @@ std::string one_line(std::string_view text, size_t max_bytes) {
 }
 
 std::string quoted_value(std::string_view text) {
-  return "\"" + one_line(text, 80) + "\"";
+  std::string out = "\"";  // (not "\"" + …: GCC 12 warns falsely of an overlapping memcpy there)
+  out += one_line(text, 80);
+  out += '"';
+  return out;
 }
 
 }  // namespace rds
