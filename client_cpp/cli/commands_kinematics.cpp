@@ -32,7 +32,7 @@ nlohmann::json singularity_json(const IkSolution& s) {
 void run_model_check(const Args& a) {
   const RobotModelPtr m = load_model_or_throw(a.model);
   // Everything INITIALIZE checks, located in the file (the values were checked by the loader).
-  if (const std::string bad = check_machine_data(*m); !bad.empty()) throw UsageError(a.model + ": " + bad);
+  if (auto checked = check_machine_data(*m); !checked) throw UsageError(a.model + ": " + checked.error());
   nlohmann::json poses = nlohmann::json::array();
   for (const auto& [name, q] : m->poses) poses.push_back(name);
   const InverseKinematics ik(m);

@@ -17,32 +17,38 @@ std::string where(const RobotModel& model, int axis, double time) {
 std::string check_joint_inputs(const RobotModel& model, const VecX& q, const VecX& qd, const VecX& qdd,
                                const VecX& tau) {
   using B = InputBounds;
+  // What each input is checked against (runs in every step: the text is made only on a failure).
+  enum Kind { Q, Qd, Qdd, Tau };
   struct Input {
     const char* name;
     const VecX* v;
     const char* unit;
+    const char* against;
   };
-  for (const Input& in : {Input{"q", &q, "rad"}, Input{"qd", &qd, "rad/s"}, Input{"qdd", &qdd, "rad/s²"},
-                          Input{"tau", &tau, "N·m"}}) {
+  const Input inputs[] = {{"q", &q, "rad", "the input bound"},
+                          {"qd", &qd, "rad/s", "10 × its velocity limit"},
+                          {"qdd", &qdd, "rad/s²", "1000 × its acceleration limit"},
+                          {"tau", &tau, "N·m", "1000 × its drive's peak |i|·τ_max"}};
+  auto bound = [&](Kind k, int i) {
+    const JointLimits& l = model.limits[i];
+    const DriveParams& d = model.drives[i];
+    return k == Q     ? B::q
+           : k == Qd  ? B::qd_over_limit * l.qd_max
+           : k == Qdd ? B::qdd_over_limit * l.qdd_max
+                      : B::tau_over_peak * d.abs_ratio() * d.motor_torque_max;
+  };
+  for (int k = Q; k <= Tau; ++k) {
+    const Input& in = inputs[k];
     if (in.v->size() == 0) continue;
     if (in.v->size() != model.nq)
       return std::string(in.name) + ": needs " + std::to_string(model.nq) + " values, got " +
              std::to_string(in.v->size());
     for (int i = 0; i < model.nq; ++i) {
-      const JointLimits& l = model.limits[i];
-      const DriveParams& d = model.drives[i];
-      double bound = B::q;
-      std::string what = "the input bound";
-      if (in.v == &qd) bound = B::qd_over_limit * l.qd_max, what = "10 × its velocity limit";
-      if (in.v == &qdd) bound = B::qdd_over_limit * l.qdd_max, what = "1000 × its acceleration limit";
-      if (in.v == &tau)
-        bound = B::tau_over_peak * d.abs_ratio() * d.motor_torque_max,
-        what = "1000 × its drive's peak |i|·τ_max";
-      const double x = (*in.v)[i];
-      if (std::isfinite(x) && std::fabs(x) <= bound) continue;
+      const double x = (*in.v)[i], b = bound(static_cast<Kind>(k), i);
+      if (std::isfinite(x) && std::fabs(x) <= b) continue;
       std::ostringstream os;
       os << in.name << ": axis " << model.joint_names[i] << " = " << x << " " << in.unit << " is beyond "
-         << what << " (" << bound << " " << in.unit << ")";
+         << in.against << " (" << b << " " << in.unit << ")";
       return os.str();
     }
   }

@@ -30,10 +30,9 @@ std::string check_substep(double ipo_cycle, double substep_max) {
   return {};
 }
 
-std::string check_machine_data(const RobotModel& model) {
-  if (auto bad = validate_model(model)) return bad->text();
-  if (auto g = model_gains(model); !g) return g.error();
-  return {};
+Expected<std::vector<CascadeGains>> check_machine_data(const RobotModel& model) {
+  if (auto bad = validate_model(model)) return Error{bad->text()};
+  return model_gains(model);
 }
 
 const char* rrs_status_name(RrsStatus s) {
@@ -58,10 +57,11 @@ const char* rrs_status_name(RrsStatus s) {
 
 Expected<std::unique_ptr<Session>> Session::initialize(RobotModelPtr model, const SessionOptions& o) {
   if (!model) return Error{"INITIALIZE: no robot model"};
-  if (const std::string bad = check_machine_data(*model); !bad.empty())
+  auto checked = check_machine_data(*model);  // the gains, computed once
+  if (!checked)
     return Error{
         "INITIALIZE: " + (model->source_file.empty() ? std::string("machine data") : model->source_file) +
-        ": " + bad};
+        ": " + checked.error()};
   if (o.dynamics != "ode" && o.dynamics != "reference" && o.dynamics != "none")
     return Error{"INITIALIZE: dynamics must be \"ode\", \"reference\" or \"none\" (got \"" + o.dynamics +
                  "\")"};
@@ -71,7 +71,7 @@ Expected<std::unique_ptr<Session>> Session::initialize(RobotModelPtr model, cons
   if (!(o.following_error_max >= 0) || !std::isfinite(o.following_error_max))
     return Error{"INITIALIZE: following_error_max must be ≥ 0 rad (0: from the machine data)"};
   std::vector<CascadeGains> gains;
-  if (o.dynamics != "none") gains = model_gains(*model).value();  // (checked above; none has no controller)
+  if (o.dynamics != "none") gains = std::move(checked).value();  // (a kinematic-only RCS module has none)
   std::unique_ptr<Session> s(new Session(std::move(model), o, std::move(gains)));
   s->substeps_ = ipo_substeps(o.planner.ipo_cycle, o.substep_max);
   if (const std::string bad = s->make_world(); !bad.empty()) return Error{"INITIALIZE: " + bad};

@@ -43,8 +43,8 @@ struct SubstepBounds {
 std::string check_substep(double ipo_cycle, double substep_max);
 
 // Every check INITIALIZE runs on machine data — its values (validate_model) and each axis's control design
-// (model_gains) — so `rds model check` can run the same: "" or "<json pointer>: <what>".
-std::string check_machine_data(const RobotModel& model);
+// (model_gains) — so `rds model check` can run the same: the gains, or "<json pointer>: <what>".
+Expected<std::vector<CascadeGains>> check_machine_data(const RobotModel& model);
 
 // SELECT_TARGET_TYPE (RRS leaves the numbers to the module; these are RDS's). SET_NEXT_TARGET carries joints
 // and/or a pose: which of them counts.

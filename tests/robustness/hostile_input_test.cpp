@@ -136,10 +136,11 @@ TEST(MachineData, InitializeRunsTheChecksOfModelCheck) {
   // The control design is part of both: an s_p beyond K_I is located at the axis's control data.
   RobotModel bad_design = *puma;
   bad_design.control[0] = AxisControl{0.5, 5.0, 1e4, false, 0, 0, 0};
-  EXPECT_NE(check_machine_data(bad_design).find("/joints/0/control: axis A1: s_p must lie in (0, K_I)"),
-            std::string::npos)
-      << check_machine_data(bad_design);
-  EXPECT_EQ(check_machine_data(*puma), "");
+  const auto refused = check_machine_data(bad_design);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().find("/joints/0/control: axis A1: s_p must lie in (0, K_I)"), std::string::npos)
+      << refused.error();
+  EXPECT_TRUE(check_machine_data(*puma).ok());
 }
 
 // ---- programs and the planner's budgets ----
@@ -221,7 +222,6 @@ TEST_F(Budgets, TheQueueAheadOfTheRobotIsBounded) {
 
 TEST_F(Budgets, AnUnreachableLineIsRefusedAtOnce) {
   const auto start = std::chrono::steady_clock::now();
-  std::vector<RcsMessage> messages;
   const auto p = PlannedMotion::plan(*m, ik, lin(shifted(Vec3(1e3, 0, 0))), 1, q0, {}, messages);
   EXPECT_FALSE(p);
   EXPECT_EQ(messages.back().code, RcsCode::TargetOutOfReach);
