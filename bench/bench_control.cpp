@@ -27,7 +27,7 @@ RDS_BENCH_NOINLINE Status call_loop(ClosedLoop& loop, const VecX& q_cmd, const V
 }
 
 void substep_benchmark(benchmark::State& state, RobotFixture& f, const char* backend) {
-  auto dyn = make_dynamics(backend, f.model);
+  auto dyn = make_dynamics(*parse_dynamics_backend(backend), f.model);
   if (!dyn) {
     state.SkipWithError(dyn.error().c_str());
     return;

@@ -22,7 +22,7 @@ const double kDefault = SessionOptions{}.substep_max, kFast = 1e-3;  // [s] larg
 
 SessionOptions options(const char* dynamics, double substep_max) {
   SessionOptions o;
-  o.dynamics = dynamics;
+  o.dynamics = *parse_dynamics_backend(dynamics);
   o.substep_max = substep_max;
   return o;
 }
@@ -73,10 +73,10 @@ void session_benchmark(benchmark::State& state, const char* dynamics, double sub
 }
 
 void bare_benchmark(benchmark::State& state, RobotFixture& f, const char* backend, double substep_max) {
-  const double dt = kIpo / ipo_substeps(kIpo, substep_max);
+  const double dt = cycle_timing(kIpo, substep_max).substep;
   OdeOptions ode;
   ode.max_step = dt;  // one dWorldStep per substep, as in the session
-  auto made = make_dynamics(backend, f.model, ode);
+  auto made = make_dynamics(*parse_dynamics_backend(backend), f.model, ode);
   if (!made) {
     state.SkipWithError(made.error().c_str());
     return;

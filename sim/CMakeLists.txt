@@ -1,5 +1,5 @@
 # One library per layer, linked only downwards (ARCHITECTURE.md): a wrong-way include fails to link.
-add_library(rds_core core/pose.cpp core/status.cpp core/input_text.cpp)
+add_library(rds_core core/pose.cpp core/input_text.cpp)
 target_include_directories(rds_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rds_core PUBLIC Eigen3::Eigen)
 
@@ -27,5 +27,6 @@ target_link_libraries(rds_rcs PUBLIC rds_kinematics PRIVATE nlohmann_json::nlohm
 
 # session: one virtual controller = interpolator + cascade + dynamics (the RRS services' core).
 add_library(rds_session session/session.cpp session/session_settings.cpp session/session_machine.cpp
-                        session/path_player.cpp)
+                        session/path_player.cpp session/timing.cpp session/run_trace.cpp
+                        session/program_runner.cpp)
 target_link_libraries(rds_session PUBLIC rds_rcs rds_control)

@@ -29,6 +29,7 @@ rds_test(rds_rcs_tests SOURCES rcs/profile_test.cpp rcs/ptp_test.cpp rcs/lin_tes
                  rcs/flyby_test.cpp rcs/program_json_test.cpp
                  rcs/fine_interpolation_test.cpp
          LIBS rds_rcs nlohmann_json::nlohmann_json)
-rds_test(rds_session_tests SOURCES session/session_test.cpp session/session_services_test.cpp session/session_findings_test.cpp LIBS rds_session)
+rds_test(rds_session_tests SOURCES session/session_test.cpp session/session_services_test.cpp session/session_findings_test.cpp
+         session/program_runner_test.cpp LIBS rds_session)
 rds_test(rds_robustness_tests SOURCES robustness/hostile_input_test.cpp LIBS rds_session nlohmann_json::nlohmann_json)
 add_subdirectory(mutation)

@@ -156,7 +156,7 @@ nlohmann::json axis_names(const RobotModel& m, uint64_t mask) {
 }
 
 nlohmann::json message_json(const RcsMessage& msg) {
-  return {{"severity", severity_name(msg.severity)},
+  return {{"severity", to_string(msg.severity)},
           {"code", static_cast<int>(msg.code)},
           {"motion", msg.motion},
           {"text", msg.text}};

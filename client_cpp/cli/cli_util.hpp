@@ -1,6 +1,8 @@
 #pragma once
 // Shared pieces of the rds subcommands: argument parsing with one-line errors (exit 2), model loading, JSON
 // output.
+#include <algorithm>
+#include <array>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -8,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "sim/core/enum_names.hpp"
 #include "sim/model/robot_model.hpp"
 #include "sim/rcs/messages.hpp"
 
@@ -39,6 +42,21 @@ void check_wrench_input(const Vec6& wrench, const std::string& flag);
 // Every numeric option of every subcommand takes only plain decimal text (CLI11 alone would read "nan",
 // "inf" and hex floats); misuse is exit 2 naming the flag.
 void strict_numbers(CLI::App& app);
+
+// An option taking one of an enum's names (its table, sim/core/enum_names.hpp), stored as the enum; any other
+// word is misuse (exit 2) listing the names. `except`: names of the table this option does not take.
+template <class E, size_t N>
+CLI::Option* add_enum_option(CLI::App* app, const std::string& flag, E& value,
+                             const std::array<EnumName<E>, N>& table, const std::string& help,
+                             std::initializer_list<E> except = {}) {
+  std::vector<std::string> names;
+  for (const EnumName<E>& e : table)
+    if (std::find(except.begin(), except.end(), e.value) == except.end()) names.emplace_back(e.name);
+  return app
+      ->add_option_function<std::string>(
+          flag, [&value, &table](const std::string& name) { value = *value_in(table, name); }, help)
+      ->check(CLI::IsMember(names));
+}
 
 // Joint vector from --q (radians) or a named pose of the model (--pose); exactly one must be given.
 VecX joint_vector(const RobotModel& model, const std::string& q_text, const std::string& pose_name,

@@ -15,7 +15,8 @@ namespace rds::cli {
 namespace {
 
 struct Args {
-  std::string model, q, pose, qd, qdd, tau, fext, fext_tcp, gravity, backend = "reference";
+  std::string model, q, pose, qd, qdd, tau, fext, fext_tcp, gravity;
+  DynamicsBackend backend = DynamicsBackend::Reference;
   bool no_friction = false, no_armature = false;
 };
 
@@ -68,7 +69,8 @@ void run_fd(const Args& a) {
   Setup s = setup(a);
   const VecX qd = joint_input(*s.model, a.qd, "--qd", JointInput::Qd),
              tau = joint_input(*s.model, a.tau, "--tau", JointInput::Tau, true);
-  if (a.backend == "ode")  // its hard stops sit at the position limits: beyond them there is no free motion
+  if (a.backend ==
+      DynamicsBackend::Ode)  // its hard stops sit at the position limits: beyond them there is no free motion
     for (int i = 0; i < s.model->nq; ++i)
       if (s.q[i] < s.model->limits[i].q_min || s.q[i] > s.model->limits[i].q_max)
         throw UsageError("--q: axis " + s.model->joint_names[i] +
@@ -82,7 +84,7 @@ void run_fd(const Args& a) {
   if (dyn.forward(s.q, qd, tau, qdd) != Status::Ok) throw std::runtime_error("fd: " + dyn.error_message());
   print_json({{"qdd", to_json(qdd)},
               {"unit", "rad/s²"},
-              {"backend", a.backend},
+              {"backend", to_string(a.backend)},
               {"warnings", limit_warnings(*s.model, s.q)}});
 }
 
@@ -153,8 +155,8 @@ void add_dynamics_commands(CLI::App& app) {
   fd->add_option("--tau", args->tau, "link-side joint torques [N·m]")->required();
   fd->add_option("--fext", args->fext, "wrench the tool exerts, flange frame [N, N·m]");
   fd->add_option("--fext-tcp", args->fext_tcp, "the same at the TCP, TCP axes [N, N·m]");
-  fd->add_option("--backend", args->backend, "dynamics backend: reference (ABA) or ode")
-      ->check(CLI::IsMember({"reference", "ode"}));
+  add_enum_option(fd, "--backend", args->backend, kDynamicsBackendNames,
+                  "dynamics backend: reference (ABA) or ode", {DynamicsBackend::None});
   fd->callback([args] { run_fd(*args); });
 
   CLI::App* mass = app.add_subcommand("mass", "joint-space mass matrix (CRBA), armature included");

@@ -104,8 +104,7 @@ void run_plan(const Args& a) {
   if (!loaded) throw UsageError(loaded.error());
   Program program = std::move(loaded).value();
   if (!a.planner.empty())
-    for (MotionSpec& s : program.motions)
-      s.speeds.planner = a.planner == "ramp" ? ProfileKind::Ramp : ProfileKind::Smooth;
+    for (MotionSpec& s : program.motions) s.speeds.planner = *value_in(kProfileKindNames, a.planner);
   if (a.override_pct != 0) program.settings.override_speed = a.override_pct / 100;
   if (a.strict) program.settings.strict = true;
   if (auto bad = validate_settings(program.settings)) throw UsageError("--override: " + bad->what);
@@ -113,7 +112,7 @@ void run_plan(const Args& a) {
   nlohmann::json motions = nlohmann::json::array(), messages = nlohmann::json::array();
   for (const MotionTiming& t : r.timing)
     motions.push_back({{"index", t.index},
-                       {"type", motion_type_name(program.motions[t.index - 1].type)},
+                       {"type", to_string(program.motions[t.index - 1].type)},
                        {"start_s", t.start_s},
                        {"end_s", t.end_s},
                        {"flyby", t.flyby}});

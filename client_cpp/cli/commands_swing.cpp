@@ -16,7 +16,8 @@ namespace rds::cli {
 namespace {
 
 struct Args {
-  std::string model, q0, qd0, tau, backend = "ode", out, gravity;
+  std::string model, q0, qd0, tau, out, gravity;
+  DynamicsBackend backend = DynamicsBackend::Ode;
   double duration = 1.0, dt = 1e-3, ode_step = OdeOptions{}.max_step, max_steps = 1e7;
   bool no_friction = false, no_armature = false;
 };
@@ -44,10 +45,12 @@ void run_swing(const Args& a) {
   if (!(a.max_steps >= 1) || a.max_steps > 1e10) throw UsageError("--max-steps: must be in [1, 1e10]");
   // The work budget, checked before any step: integrator steps (ODE: one per --ode-step in each --dt).
   const double integrator_steps =
-      std::ceil(a.duration / a.dt - 1e-9) * (a.backend == "ode" ? std::ceil(a.dt / a.ode_step - 1e-9) : 1.0);
+      std::ceil(a.duration / a.dt - 1e-9) *
+      (a.backend == DynamicsBackend::Ode ? std::ceil(a.dt / a.ode_step - 1e-9) : 1.0);
   if (integrator_steps > a.max_steps)
     throw UsageError(format_text("--duration: %g s at --dt %g s", a.duration, a.dt) +
-                     (a.backend == "ode" ? format_text(" and --ode-step %g s", a.ode_step) : std::string()) +
+                     (a.backend == DynamicsBackend::Ode ? format_text(" and --ode-step %g s", a.ode_step)
+                                                        : std::string()) +
                      format_text(" is %.4g integrator steps, over the budget of %.4g (--max-steps)",
                                  integrator_steps, a.max_steps));
   RobotState s;
@@ -102,7 +105,7 @@ void run_swing(const Args& a) {
   if (csv) csv->close();
   const double e1 = mechanical_energy(*m, data, s.q, s.qd, energy_opts).total();
   nlohmann::json out = {
-      {"backend", a.backend},
+      {"backend", to_string(a.backend)},
       {"duration_s", s.time},
       {"dt_s", a.dt},
       {"final", {{"q", to_json(s.q)}, {"qd", to_json(s.qd)}}},
@@ -115,8 +118,8 @@ void run_swing(const Args& a) {
         {"max_residual_over_peak_kinetic", peak_kinetic > 0 ? worst_residual / peak_kinetic : 0.0}}},
       {"axes_at_limit", axis_names(*m, limits)},
       {"torque_saturated_axes", axis_names(*m, saturated)}};
-  if (a.backend == "ode") out["ode_step_s"] = a.ode_step;
-  if (a.backend == "reference" && limits)
+  if (a.backend == DynamicsBackend::Ode) out["ode_step_s"] = a.ode_step;
+  if (a.backend == DynamicsBackend::Reference && limits)
     out["note"] = "the reference backend reports joints beyond their limits but has no end stops";
   if (!a.out.empty()) out["trace"] = a.out;
   print_json(out);
@@ -133,8 +136,8 @@ void add_swing_command(CLI::App& app) {
   sub->add_option("--tau", a->tau, "constant link-side joint torques [N·m] (default 0)");
   sub->add_option("--duration", a->duration, "simulated time [s]")->required();
   sub->add_option("--dt", a->dt, "sample / step interval [s] (default 0.001)");
-  sub->add_option("--backend", a->backend, "ode (default) or reference")
-      ->check(CLI::IsMember({"ode", "reference"}));
+  add_enum_option(sub, "--backend", a->backend, kDynamicsBackendNames, "ode (default) or reference",
+                  {DynamicsBackend::None});
   sub->add_option("--ode-step", a->ode_step, "largest ODE substep [s] (default 0.00025)");
   sub->add_option("--max-steps", a->max_steps,
                   "budget: refuse a run of more integrator steps than this (default 1e7, ~1-2 min)");

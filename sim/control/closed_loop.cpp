@@ -34,7 +34,7 @@ Status ClosedLoop::step(const VecX& q_cmd, const VecX& qd_cmd, double dt, const 
                     model_->joint_names[k].c_str(), next_.time, e, following_error_max_[k]);
       message_ = text;
       ctrl_ = saved_;
-      return Status::Diverged;
+      return Status::FollowingError;
     }
   }
   std::swap(state_, next_);

@@ -11,7 +11,7 @@ namespace rds {
 
 class ClosedLoop {
  public:
-  // following_error_max: (nq) [rad]; the run stops with Status::Diverged when |q_cmd − q| exceeds it.
+  // following_error_max: (nq) [rad]; the run stops with Status::FollowingError when |q_cmd − q| exceeds it.
   ClosedLoop(RobotModelPtr model, Dynamics& dynamics, CascadeParams params, RobotState initial,
              VecX following_error_max);
 

@@ -4,15 +4,20 @@
 
 namespace rds {
 
-Expected<std::unique_ptr<Dynamics>> make_dynamics(std::string_view backend, RobotModelPtr model,
+Expected<std::unique_ptr<Dynamics>> make_dynamics(DynamicsBackend backend, RobotModelPtr model,
                                                   const OdeOptions& ode) {
-  if (backend == "reference") return std::unique_ptr<Dynamics>(std::make_unique<NewtonEulerDynamics>(model));
-  if (backend == "ode") {
-    auto d = OdeDynamics::create(std::move(model), ode);
-    if (!d) return Error{d.error()};
-    return std::unique_ptr<Dynamics>(std::move(d).value());
+  switch (backend) {
+    case DynamicsBackend::Reference:
+      return std::unique_ptr<Dynamics>(std::make_unique<NewtonEulerDynamics>(model));
+    case DynamicsBackend::Ode: {
+      auto d = OdeDynamics::create(std::move(model), ode);
+      if (!d) return Error{d.error()};
+      return std::unique_ptr<Dynamics>(std::move(d).value());
+    }
+    case DynamicsBackend::None:
+      break;
   }
-  return Error{"unknown dynamics backend \"" + std::string(backend) + "\" (choose ode or reference)"};
+  return Error{"dynamics backend \"" + std::string(to_string(backend)) + "\" simulates no arm"};
 }
 
 }  // namespace rds

@@ -2,12 +2,23 @@
 // The interpolator's message list (what RRS GET_MESSAGE returns): severity, a stable numeric code and a text
 // that names the motion (1-based, as in the program) and the axis. Codes are part of the interface: never
 // renumber, only add (docs/program-format.md lists them).
+#include <array>
 #include <string>
 #include <vector>
+
+#include "sim/core/enum_names.hpp"
 
 namespace rds {
 
 enum class Severity { Info = 0, Warning = 1, Error = 2 };
+inline constexpr std::array<EnumName<Severity>, 3> kSeverityNames = {{
+    {Severity::Info, "info"},
+    {Severity::Warning, "warning"},
+    {Severity::Error, "error"},
+}};
+inline std::string_view to_string(Severity s) {
+  return name_in(kSeverityNames, s);
+}
 
 enum class RcsCode : int {
   // Warnings: the motion runs, differently from what was programmed.
@@ -28,6 +39,12 @@ enum class RcsCode : int {
   FlybyImpossibleStrict = 208,  // strict mode: a programmed fly-by cannot be done
   InvalidRequest = 209,         // a motion or setting the interpolator cannot take (bad value, wrong state)
   BudgetExceeded = 210,         // a motion (or the motions queued) would take more IPO cycles than allowed
+  // Session: the simulated arm failed in GET_NEXT_STEP (status "simulation failed"), by cause.
+  FollowingErrorExceeded = 211,  // an axis left its following-error limit (unstable gains, overloaded drive)
+  StateNonFinite = 212,          // the simulated joints became NaN or infinite
+  StateRunaway = 213,            // a joint speed passed 10× its limit
+  SolverFailed = 214,            // the dynamics solver failed (ODE)
+  StateOutOfRange = 215,         // the state left what a dynamics step takes (e.g. |q| > 1000 rad)
 };
 
 struct RcsMessage {
@@ -36,8 +53,6 @@ struct RcsMessage {
   std::string text;
   int motion = 0;  // 1-based index of the motion it is about (0: none)
 };
-
-const char* severity_name(Severity s);
 
 // printf-style text with up to three numbers, for message texts ("%.3g× its velocity limit").
 std::string format_text(const char* fmt, double a, double b = 0, double c = 0);

@@ -12,6 +12,15 @@
 namespace rds {
 
 enum class MotionType { Ptp, Lin, Circ, Wait };
+inline constexpr std::array<EnumName<MotionType>, 4> kMotionTypeNames = {{
+    {MotionType::Ptp, "PTP"},
+    {MotionType::Lin, "LIN"},
+    {MotionType::Circ, "CIRC"},
+    {MotionType::Wait, "WAIT"},
+}};
+inline std::string_view to_string(MotionType t) {
+  return name_in(kMotionTypeNames, t);
+}
 enum class OriMode { Var, Constant, Joint };  // KUKA $ORI_TYPE #VAR / #CONSTANT / #JOINT
 
 // Fly-by (approximate positioning) criteria at the motion's end point, KUKA semantics; unset = exact stop.

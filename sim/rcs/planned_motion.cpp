@@ -295,13 +295,8 @@ double PlannedMotion::axis_fraction(int k, bool left) const {
   return f;
 }
 
-const char* motion_type_name(MotionType type) {
-  static const char* const names[] = {"PTP", "LIN", "CIRC", "WAIT"};
-  return names[static_cast<int>(type)];
-}
-
 std::string motion_name(const MotionSpec& spec, int index) {
-  return "motion " + std::to_string(index) + " (" + motion_type_name(spec.type) + ")";
+  return "motion " + std::to_string(index) + " (" + std::string(to_string(spec.type)) + ")";
 }
 
 }  // namespace rds

@@ -58,7 +58,6 @@ class PlannedMotion {
 };
 
 // "PTP", "LIN", "CIRC", "WAIT".
-const char* motion_type_name(MotionType type);
 // "motion 3 (LIN)" — how messages name a motion.
 std::string motion_name(const MotionSpec& spec, int index);
 

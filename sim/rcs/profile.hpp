@@ -7,9 +7,18 @@
 // reached.
 #include <array>
 
+#include "sim/core/enum_names.hpp"
+
 namespace rds {
 
 enum class ProfileKind { Ramp, Smooth };
+inline constexpr std::array<EnumName<ProfileKind>, 2> kProfileKindNames = {{
+    {ProfileKind::Smooth, "smooth"},
+    {ProfileKind::Ramp, "ramp"},
+}};
+inline std::string_view to_string(ProfileKind k) {
+  return name_in(kProfileKindNames, k);
+}
 
 struct ProfileLimits {
   double v = 0;  // > 0

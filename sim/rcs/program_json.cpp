@@ -60,9 +60,9 @@ Target read_via(const JsonNode& v, const RobotModel& model) {
 // Reads the speed keys present in `n` over `s` (defaults, then per-motion overrides).
 void read_speeds(const JsonNode& n, MotionSpeeds& s, int nq) {
   if (auto p = n.find("planner")) {
-    const std::string k = p->string();
-    if (k != "smooth" && k != "ramp") p->fail("must be \"smooth\" or \"ramp\"");
-    s.planner = k == "smooth" ? ProfileKind::Smooth : ProfileKind::Ramp;
+    const std::optional<ProfileKind> k = value_in(kProfileKindNames, p->string());
+    if (!k) p->fail("must be " + choices_in(kProfileKindNames));
+    s.planner = *k;
   }
   auto number = [&](const char* key, double& out, double scale) {
     if (auto v = n.find(key)) out = v->number() * scale;

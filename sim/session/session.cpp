@@ -15,44 +15,9 @@
 
 namespace rds {
 
-int ipo_substeps(double ipo_cycle, double substep_max) {  // check_substep has passed
-  return std::max(1, static_cast<int>(std::ceil(ipo_cycle / substep_max - 1e-9)));
-}
-
-std::string check_substep(double ipo_cycle, double substep_max) {
-  using B = SubstepBounds;
-  if (!(substep_max >= B::min && substep_max <= B::max))
-    return format_text("the substep must be in [%g, %g] s", B::min, B::max) +
-           format_text(" (got %g)", substep_max);
-  if (ipo_cycle / substep_max > B::per_cycle)
-    return format_text("an IPO cycle of %g s in substeps of %g s", ipo_cycle, substep_max) +
-           format_text(" would take more than %g substeps per cycle", B::per_cycle);
-  return {};
-}
-
 Expected<std::vector<CascadeGains>> check_machine_data(const RobotModel& model) {
   if (auto bad = validate_model(model)) return Error{bad->text()};
   return model_gains(model);
-}
-
-const char* rrs_status_name(RrsStatus s) {
-  switch (s) {
-    case RrsStatus::Ok:
-      return "ok";
-    case RrsStatus::FinalStep:
-      return "final step";
-    case RrsStatus::NeedMoreData:
-      return "need more data";
-    case RrsStatus::WrongState:
-      return "wrong state";
-    case RrsStatus::InvalidArgument:
-      return "invalid argument";
-    case RrsStatus::MotionRefused:
-      return "motion refused";
-    case RrsStatus::Diverged:
-      return "diverged";
-  }
-  return "?";
 }
 
 Expected<std::unique_ptr<Session>> Session::initialize(RobotModelPtr model, const SessionOptions& o) {
@@ -62,18 +27,19 @@ Expected<std::unique_ptr<Session>> Session::initialize(RobotModelPtr model, cons
     return Error{
         "INITIALIZE: " + (model->source_file.empty() ? std::string("machine data") : model->source_file) +
         ": " + checked.error()};
-  if (o.dynamics != "ode" && o.dynamics != "reference" && o.dynamics != "none")
-    return Error{"INITIALIZE: dynamics must be \"ode\", \"reference\" or \"none\" (got \"" + o.dynamics +
-                 "\")"};
+  if (to_string(o.dynamics) == "?")
+    return Error{"INITIALIZE: dynamics must be " + choices_in(kDynamicsBackendNames) +
+                 format_text(" (got %g)", static_cast<int>(o.dynamics))};
   if (auto bad = validate_settings(o.planner)) return Error{"INITIALIZE: " + bad->text()};
   if (const std::string bad = check_substep(o.planner.ipo_cycle, o.substep_max); !bad.empty())
     return Error{"INITIALIZE: substep_max: " + bad};
   if (!(o.following_error_max >= 0) || !std::isfinite(o.following_error_max))
     return Error{"INITIALIZE: following_error_max must be ≥ 0 rad (0: from the machine data)"};
   std::vector<CascadeGains> gains;
-  if (o.dynamics != "none") gains = std::move(checked).value();  // (a kinematic-only RCS module has none)
+  if (o.dynamics != DynamicsBackend::None)
+    gains = std::move(checked).value();  // (a kinematic-only RCS module has none)
   std::unique_ptr<Session> s(new Session(std::move(model), o, std::move(gains)));
-  s->substeps_ = ipo_substeps(o.planner.ipo_cycle, o.substep_max);
+  s->timing_ = cycle_timing(o.planner.ipo_cycle, o.substep_max);
   if (const std::string bad = s->make_world(); !bad.empty()) return Error{"INITIALIZE: " + bad};
   return s;
 }
@@ -84,14 +50,15 @@ Session::Session(RobotModelPtr model, const SessionOptions& options, std::vector
 std::string Session::make_world() {
   dynamics_.reset();
   loop_.reset();
-  if (options_.dynamics == "none") return {};
+  if (options_.dynamics == DynamicsBackend::None) return {};
   if (gains_.empty()) {
     auto g = model_gains(*model_);
     if (!g) return g.error();
     gains_ = std::move(g).value();
   }
   OdeOptions ode;
-  ode.max_step = options_.substep_max;  // ≥ the substep: one ODE step per control step
+  // ≥ every substep (timing_.substep ≤ substep_max): the world steps once per control substep, by it.
+  ode.max_step = timing_.substep_max;
   auto d = make_dynamics(options_.dynamics, model_, ode);
   if (!d) return d.error();
   dynamics_ = std::move(d).value();
@@ -128,8 +95,8 @@ std::optional<RrsStatus> Session::wrong_state(const char* service, Needs needs) 
   if (terminated_) return fail(RrsStatus::WrongState, name + " after TERMINATE");
   if (needs == Needs::Position && !interpolator_)
     return fail(RrsStatus::WrongState, name + " before SET_INITIAL_POSITION");
-  if (needs == Needs::Position && diverged_)
-    return fail(RrsStatus::WrongState, name + ": the simulation diverged; RESET or SET_INITIAL_POSITION");
+  if (needs == Needs::Position && failed_)
+    return fail(RrsStatus::WrongState, name + ": the simulation failed; RESET or SET_INITIAL_POSITION");
   if (needs == Needs::Idle && busy())
     return fail(RrsStatus::WrongState, name + ": motions are queued; wait for the final step");
   return std::nullopt;
@@ -153,7 +120,7 @@ RrsStatus Session::set_initial_position(const VecX& q) {
   last_ = {0.0, q, VecX::Zero(m.nq), VecX::Zero(m.nq), tcp_in_world(m, q), 0};
   restart_at(q);  // the clock at 0
   cancel_when_stopped_ = false;
-  diverged_ = false;
+  failed_ = false;
   circ_via_.reset();  // a half-given CIRC does not survive a restart
   RobotState start;
   start.q = q;
@@ -342,15 +309,16 @@ RrsStatus Session::get_next_step(StepOutput& out) {
 RrsStatus Session::advance(const IpoSample& target, StepOutput& out) {
   out.torque_saturated = out.at_limit = 0;
   if (!loop_) return RrsStatus::Ok;
-  const double dt = options_.planner.ipo_cycle / substeps_;
+  const double dt = timing_.substep;
   if (fine_.q.size() != model_->nq) fine_ = {VecX(model_->nq), VecX(model_->nq), VecX(model_->nq)};
-  for (int k = 0; k < substeps_; ++k) {  // the position loop runs on the fine interpolator's set-points
+  for (int k = 0; k < timing_.substeps;
+       ++k) {  // the position loop runs on the fine interpolator's set-points
     fine_interpolate(last_, target, last_.t + k * dt, fine_);  // sampled with q at the step start
-    if (loop_->step(fine_.q, fine_.qd, dt) != Status::Ok) {
-      diverged_ = true;
-      messages_.push_back({Severity::Error, RcsCode::InvalidRequest,
+    if (const Status s = loop_->step(fine_.q, fine_.qd, dt); s != Status::Ok) {
+      failed_ = true;
+      messages_.push_back({Severity::Error, simulation_failure_code(s),
                            "GET_NEXT_STEP: " + loop_->error_message(), target.motion});
-      return RrsStatus::Diverged;
+      return RrsStatus::SimulationFailed;
     }
     out.torque_saturated |= loop_->output().saturated;
     out.at_limit |= loop_->state().at_limit;

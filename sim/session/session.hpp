@@ -17,89 +17,14 @@
 #include "sim/rcs/interpolator.hpp"
 #include "sim/rcs/ptp.hpp"
 #include "sim/session/path_player.hpp"
+#include "sim/session/session_types.hpp"
+#include "sim/session/timing.hpp"
 
 namespace rds {
-
-// Stable numbers (docs/rrs-services.md): ≥ 0 success, < 0 failure.
-enum class RrsStatus : int {
-  Ok = 0,
-  FinalStep = 1,  // GET_NEXT_STEP: the last target given is reached (the robot stands; steps go on holding)
-  NeedMoreData = 2,  // GET_NEXT_STEP: no step; the current motion flies by and needs the next target
-  WrongState = -1,   // e.g. GET_NEXT_STEP before SET_INITIAL_POSITION
-  InvalidArgument = -2,
-  MotionRefused = -3,  // the interpolator refused the target (message says why)
-  Diverged = -4,       // the simulated axis left its following-error limit (the session needs a reset)
-};
-const char* rrs_status_name(RrsStatus s);
-
-// Equal control + dynamics substeps of at most substep_max [s] per IPO cycle.
-int ipo_substeps(double ipo_cycle, double substep_max);
-// The substep's range [s] and the most substeps one IPO cycle may take (each GET_NEXT_STEP's work is bounded:
-// one request cannot stall a server). "" when substep_max and ipo_cycle are fine together, else why not.
-struct SubstepBounds {
-  static constexpr double min = 1e-5, max = 0.1;
-  static constexpr int per_cycle = 10000;
-};
-std::string check_substep(double ipo_cycle, double substep_max);
 
 // Every check INITIALIZE runs on machine data — its values (validate_model) and each axis's control design
 // (model_gains) — so `rds model check` can run the same: the gains, or "<json pointer>: <what>".
 Expected<std::vector<CascadeGains>> check_machine_data(const RobotModel& model);
-
-// SELECT_TARGET_TYPE (RRS leaves the numbers to the module; these are RDS's). SET_NEXT_TARGET carries joints
-// and/or a pose: which of them counts.
-enum class TargetType : int {
-  AsGiven = 0,    // joints when given, else the pose (the default)
-  Joint = 1,      // the joints; a target without joints is refused
-  Cartesian = 2,  // the pose; joints alone are converted by forward kinematics (keeping their Status/Turn)
-  CircVia = 3,    // this call's position is the next CIRC's auxiliary point; the type before stays selected
-};
-
-// SELECT_FLYBY_CRITERIA / SET_FLYBY_CRITERIA_PARAMETER / CANCEL_FLYBY_CRITERIA: KUKA's approximation criteria
-// (RDS's numbers). One Cartesian criterion is in force at a time (for LIN/CIRC), C_PTP beside it (for PTP).
-enum class FlybyCriterion : int {
-  Distance = 1,     // C_DIS [m], default 0.01
-  Velocity = 2,     // C_VEL, fraction of the programmed path speed, default 0.5
-  Orientation = 3,  // C_ORI [rad], default 10°
-  Ptp = 4,          // C_PTP, fraction of each axis's half distance, default 0.5
-};
-
-// SELECT_POINT_ACCURACY: when a motion that ends with an exact stop (no fly-by) counts as done.
-enum class PointAccuracy : int {
-  Ipo = 0,     // when the command reaches the target (the interpolator's end; the default)
-  Coarse = 1,  // then also every axis's following error inside the coarse window (default 1e-3 rad)
-  Fine = 2,    // the same with the fine window (default 1e-4 rad)
-};
-
-struct SessionOptions {
-  std::string dynamics = "ode";  // "ode", "reference" or "none" (kinematic only: actual = command)
-  PlannerSettings planner;       // IPO cycle, overrides, strict mode
-  // [s] largest control + dynamics step: each IPO cycle is split into ceil(ipo_cycle / substep_max) equal
-  // substeps; the position loop samples joints and fine command at each substep's start, and ODE steps once
-  // per substep. At 0.25 ms the simulated joints stay within 1e-4 rad (Puma) / 3e-4 rad (KR 16) of a 0.1 ms
-  // run while moving; 1 ms is 4× faster and 6× less accurate (docs/rrs-services.md, "Substep").
-  double substep_max = 2.5e-4;
-  // [rad], every axis; 0 = per axis 2·q̇_max/K_PP, twice the lag of the P position loop at full speed
-  // (without velocity feed-forward the axis trails its command by q̇/K_PP).
-  double following_error_max = 0;
-  // The command velocity into the position loop's output (docs/control.md), as industrial controllers run
-  // their axes; off: the paper's bare P-PI cascade, where each axis trails its command by q̇/K_PP.
-  bool velocity_feedforward = true;
-};
-
-struct StepOutput {
-  RrsStatus status = RrsStatus::Ok;
-  double elapsed_s = 0;  // simulated time since SET_INITIAL_POSITION
-  int target_id = 0;     // the motion being executed
-  VecX q_cmd;            // RCS command at the end of the cycle [rad]
-  Iso3 X_cmd = Iso3::Identity();
-  VecX q_act, qd_act;  // simulated joints [rad], [rad/s]
-  Iso3 X_act = Iso3::Identity();
-  VecX tau_motor;                               // motor torques at the end of the cycle [N·m], motor side
-  VecX following_error;                         // q_cmd − q_act [rad]
-  uint64_t torque_saturated = 0, at_limit = 0;  // axis bits during the cycle
-  int messages = 0;                             // queued for GET_MESSAGE
-};
 
 class Session {
  public:
@@ -109,7 +34,7 @@ class Session {
   static Expected<std::unique_ptr<Session>> initialize(RobotModelPtr model, const SessionOptions& options);
 
   RrsStatus set_initial_position(const VecX& q);        // at rest; restarts the program clock and a
-                                                        // diverged simulation
+                                                        // failed simulation
   RrsStatus set_next_target(const MotionSpec& motion);  // a complete motion (what `rds simulate` sends)
 
   // The RRS way: modal settings, then targets. SET_NEXT_TARGET takes the motion type, speeds, planner and
@@ -164,9 +89,9 @@ class Session {
   std::vector<std::string> rcs_parameter_ids() const;
   RrsStatus get_rcs_data(const std::string& id, RcsParameter& out);
   RrsStatus modify_rcs_data(const std::string& id, const std::string& contents);
-  // SELECT_DYNAMICS (beyond RRS): "ode", "reference" or "none", while no motion is queued; the arm continues
+  // SELECT_DYNAMICS (beyond RRS): ODE, the reference or none, while no motion is queued; the arm continues
   // from where it stands.
-  RrsStatus select_dynamics(const std::string& dynamics);
+  RrsStatus select_dynamics(DynamicsBackend dynamics);
   // SELECT_WORK_FRAMES: the robot base in the world and the TCP in the flange frame, while no motion is
   // queued (targets given afterwards are in the new frames).
   RrsStatus select_work_frames(const Iso3& X_WB, const Iso3& X_FT);
@@ -179,7 +104,8 @@ class Session {
   // RESET: drops the queued motions and messages; the robot stands at its last command position.
   RrsStatus reset();
   // TERMINATE: the session takes no further calls (wrong state) and releases its dynamics. RESET after a
-  // divergence brings it back (the robot at rest on its last command, the clock at 0; settings are kept).
+  // simulation failure brings it back (the robot at rest on its last command, the clock at 0; settings are
+  // kept).
   void terminate();
   // SET_TCP_WRENCH (beyond RRS): the wrench [fx fy fz mx my mz] the tool exerts on its surroundings at the
   // TCP, in TCP axes [N, N·m] (e.g. a process force); no effect without dynamics.
@@ -194,6 +120,7 @@ class Session {
   int message_count() const { return static_cast<int>(messages_.size()); }
   const RobotModel& model() const { return *model_; }
   const SessionOptions& options() const { return options_; }
+  const CycleTiming& timing() const { return timing_; }
 
  private:
   Session(RobotModelPtr model, const SessionOptions& options, std::vector<CascadeGains> gains);
@@ -251,9 +178,9 @@ class Session {
   IpoStatus held_status_ = IpoStatus::Ok;
   double settling_since_ = -1;  // [s] clock time the current settling began (< 0: none)
   bool stop_settled_ = false;   // the current stop is done with (in position or timed out)
-  int substeps_ = 1;
-  size_t seen_ = 0;  // interpolator messages already queued
-  bool diverged_ = false;
+  CycleTiming timing_;
+  size_t seen_ = 0;      // interpolator messages already queued
+  bool failed_ = false;  // GET_NEXT_STEP failed (SimulationFailed) until RESET / SET_INITIAL_POSITION
   bool terminated_ = false;
   Payload payload_;
   Vec6 tcp_wrench_ = Vec6::Zero();

@@ -15,11 +15,12 @@
 
 namespace rds {
 
-RrsStatus Session::select_dynamics(const std::string& dynamics) {
+RrsStatus Session::select_dynamics(DynamicsBackend dynamics) {
   if (auto bad = wrong_state("SELECT_DYNAMICS", Needs::Idle)) return *bad;
-  if (dynamics != "ode" && dynamics != "reference" && dynamics != "none")
-    return fail(RrsStatus::InvalidArgument, "SELECT_DYNAMICS: \"ode\", \"reference\" or \"none\"");
-  const std::string before = options_.dynamics;
+  if (to_string(dynamics) == "?")
+    return fail(RrsStatus::InvalidArgument, "SELECT_DYNAMICS: " + choices_in(kDynamicsBackendNames) +
+                                                format_text(" (got %g)", static_cast<int>(dynamics)));
+  const DynamicsBackend before = options_.dynamics;
   options_.dynamics = dynamics;
   if (const std::string bad = remake_world([&] { options_.dynamics = before; }); !bad.empty())
     return fail(RrsStatus::InvalidArgument, "SELECT_DYNAMICS: " + bad);
@@ -43,9 +44,17 @@ RrsStatus Session::select_work_frames(const Iso3& X_WB, const Iso3& X_FT) {
 }
 
 std::vector<std::string> Session::rcs_parameter_ids() const {
-  std::vector<std::string> ids = {"robot",         "dynamics",          "ipo_cycle_s",
-                                  "substep_s",     "override_speed",    "position_cycle_s",
-                                  "speed_cycle_s", "max_motion_cycles", "max_queued_cycles"};
+  std::vector<std::string> ids = {"robot",
+                                  "dynamics",
+                                  "ipo_cycle_s",
+                                  "substep_s",
+                                  "substeps_per_cycle",
+                                  "control_step_s",
+                                  "override_speed",
+                                  "position_cycle_s",
+                                  "speed_cycle_s",
+                                  "max_motion_cycles",
+                                  "max_queued_cycles"};
   for (const std::string& axis : model_->joint_names)
     for (const char* p : {".K_PP", ".K_P", ".K_I", ".q_min_rad", ".q_max_rad", ".qd_max_rad_s",
                           ".qdd_max_rad_s2", ".gear_ratio", ".motor_torque_max_Nm"})
@@ -60,11 +69,15 @@ bool Session::read_rcs_data(const std::string& id, RcsParameter& out) const {
   if (id == "robot")
     out.contents = m.name;
   else if (id == "dynamics")
-    out.contents = options_.dynamics;
+    out.contents = to_string(options_.dynamics);
   else if (id == "ipo_cycle_s")
     out.contents = num(options_.planner.ipo_cycle), out.writable = true;
   else if (id == "substep_s")
-    out.contents = num(options_.planner.ipo_cycle / substeps_), out.writable = true;
+    out.contents = num(timing_.substep_max), out.writable = true;
+  else if (id == "substeps_per_cycle")
+    out.contents = std::to_string(timing_.substeps);
+  else if (id == "control_step_s")
+    out.contents = num(timing_.substep);
   else if (id == "position_cycle_s")
     out.contents = num(m.position_cycle), out.writable = true;
   else if (id == "speed_cycle_s")
@@ -120,11 +133,13 @@ RrsStatus Session::modify_cycle(const std::string& id, double v) {
   if (substep) {
     if (const std::string bad = check_substep(options_.planner.ipo_cycle, v); !bad.empty())
       return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: substep_s: " + bad);
-    const double before = options_.substep_max;
+    const CycleTiming before = timing_;
     options_.substep_max = v;
-    if (const std::string bad = remake_world([&] { options_.substep_max = before; }); !bad.empty())
+    timing_ = cycle_timing(options_.planner.ipo_cycle, v);
+    if (const std::string bad =
+            remake_world([&] { options_.substep_max = before.substep_max, timing_ = before; });
+        !bad.empty())
       return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: " + bad);
-    substeps_ = ipo_substeps(options_.planner.ipo_cycle, v);
     return RrsStatus::Ok;
   }
   if (auto bad = validate_cycle(id.c_str(), v))
@@ -195,8 +210,9 @@ RrsStatus Session::set_payload(const Payload& payload) {
 }
 
 Session::RobotStamp Session::robot_stamp() const {
-  return {model_->name, "RDS virtual controller (RCS interpolator, P-PI-PT1 cascade)",
-          "rds 0.3 (RRS-I, rds-program/1, rds-model/1), dynamics " + options_.dynamics};
+  return {
+      model_->name, "RDS virtual controller (RCS interpolator, P-PI-PT1 cascade)",
+      "rds 0.3 (RRS-I, rds-program/1, rds-model/1), dynamics " + std::string(to_string(options_.dynamics))};
 }
 
 RrsStatus Session::forward_kinematic(const VecX& q, Iso3& X_WT, int& status, int& turn) {
@@ -241,8 +257,8 @@ RrsStatus Session::set_interpolation_time(double ipo) {
     return fail(RrsStatus::InvalidArgument, "SET_INTERPOLATION_TIME: " + bad->text());
   if (const std::string bad = check_substep(ipo, options_.substep_max); !bad.empty())
     return fail(RrsStatus::InvalidArgument, "SET_INTERPOLATION_TIME: " + bad);
+  timing_ = cycle_timing(ipo, options_.substep_max);
   options_.planner = next;
-  substeps_ = ipo_substeps(ipo, options_.substep_max);
   if (interpolator_) restart_at(last_.q);
   return RrsStatus::Ok;
 }

@@ -37,7 +37,7 @@ TEST_P(HoldPose, PumaSettlesUnderGravityWithZeroSteadyStateError) {
   // Viscous friction on, Coulomb off (with stiction the integrator stalls the axis inside the stick band).
   const RobotModelPtr m = test::load("puma560.json");
   ASSERT_TRUE(m);
-  auto dyn = make_dynamics(GetParam(), m);
+  auto dyn = make_dynamics(*parse_dynamics_backend(GetParam()), m);
   ASSERT_TRUE(dyn.ok()) << dyn.error();
   Dynamics& d = *dyn.value();
   d.options().coulomb = false;
@@ -73,7 +73,7 @@ TEST(ClosedLoop, MachineDataCyclesAndGravityFeedforward) {
   const VecX g = gravity_torques(*m, data, q0);
   double sag[2] = {0, 0};
   for (int ff = 0; ff < 2; ++ff) {
-    auto dyn = make_dynamics("ode", m);
+    auto dyn = make_dynamics(DynamicsBackend::Ode, m);
     ASSERT_TRUE(dyn.ok());
     dyn.value()->options().coulomb = false;
     CascadeParams params = cascade_params(*m, designed_gains(*m, 10, 10));
@@ -99,7 +99,7 @@ TEST(ClosedLoop, UnstableGainsAreReportedByAxis) {
   VecX target = m->home;
   target[1] += 0.01;
   for (const double factor : {1.0, 50.0}) {
-    auto dyn = make_dynamics("ode", m);
+    auto dyn = make_dynamics(DynamicsBackend::Ode, m);
     ASSERT_TRUE(dyn.ok());
     std::vector<CascadeGains> gains = designed_gains(*m, 10, 10);
     gains[1].K_PP *= factor;
@@ -112,7 +112,7 @@ TEST(ClosedLoop, UnstableGainsAreReportedByAxis) {
       EXPECT_EQ(s, Status::Ok) << loop.error_message();
       continue;
     }
-    EXPECT_EQ(s, Status::Diverged);
+    EXPECT_EQ(s, Status::FollowingError);
     EXPECT_NE(loop.error_message().find("axis A2 at t = "), std::string::npos) << loop.error_message();
     EXPECT_NE(loop.error_message().find("following error"), std::string::npos);
     EXPECT_TRUE(loop.state().q.allFinite());
@@ -126,7 +126,7 @@ TEST(ClosedLoop, TorqueLimitedLargeStepRecoversWithoutWindupOvershoot) {
   // way.
   const RobotModelPtr m = test::load("puma560.json");
   ASSERT_TRUE(m);
-  auto dyn = make_dynamics("ode", m);
+  auto dyn = make_dynamics(DynamicsBackend::Ode, m);
   ASSERT_TRUE(dyn.ok());
   dyn.value()->options().coulomb = false;
   ClosedLoop loop(m, *dyn.value(), cascade_params(*m, designed_gains(*m, 10, 10)), at_rest(m->home),

@@ -66,7 +66,7 @@ class Findings : public ::testing::TestWithParam<Arm> {
     double worst = -1e9;
     for (int k = 0, after = 0; k < 5000 && after < 60; ++k) {
       const RrsStatus st = s.get_next_step(out);
-      EXPECT_GE(static_cast<int>(st), 0) << rrs_status_name(st);
+      EXPECT_GE(static_cast<int>(st), 0) << to_string(st);
       if (static_cast<int>(st) < 0) break;
       worst = std::max(worst, (out.X_act.translation() - end).dot(direction));
       after += st == RrsStatus::FinalStep;

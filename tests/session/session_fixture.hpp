@@ -16,7 +16,7 @@ class SessionTest : public test::RcsTest {
   std::unique_ptr<Session> open(const std::string& dynamics, bool feedforward = false,
                                 double substep_max = 0) {
     SessionOptions o;
-    o.dynamics = dynamics;
+    o.dynamics = *parse_dynamics_backend(dynamics);
     if (substep_max > 0) o.substep_max = substep_max;
     o.velocity_feedforward = feedforward;
     auto s = Session::initialize(m, o);
@@ -29,7 +29,7 @@ class SessionTest : public test::RcsTest {
     StepOutput out;
     for (int k = 0; k < limit; ++k) {
       const RrsStatus st = s.get_next_step(out);
-      EXPECT_TRUE(st == RrsStatus::Ok || st == RrsStatus::FinalStep) << rrs_status_name(st);
+      EXPECT_TRUE(st == RrsStatus::Ok || st == RrsStatus::FinalStep) << to_string(st);
       outs.push_back(out);
       if (st != RrsStatus::Ok) break;
     }

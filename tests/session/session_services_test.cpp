@@ -82,7 +82,7 @@ std::vector<Call> all_services(const VecX& q, const Iso3& X) {
          VecX out;
          return s.inverse_kinematic(Target{std::nullopt, X, std::nullopt, std::nullopt}, q, out);
        }},
-      {"SELECT_DYNAMICS", [](Session& s) { return s.select_dynamics("reference"); }},
+      {"SELECT_DYNAMICS", [](Session& s) { return s.select_dynamics(DynamicsBackend::Reference); }},
       {"SELECT_WORK_FRAMES",
        [](Session& s) { return s.select_work_frames(Iso3::Identity(), Iso3::Identity()); }},
       {"SET_PAYLOAD_PARAMETER",
@@ -219,7 +219,7 @@ TEST_F(SessionTest, BadArgumentsOfEveryKindChangeNothing) {
          VecX out;
          return s.inverse_kinematic(Target{std::nullopt, far, std::nullopt, std::nullopt}, q0, out);
        }},
-      {"SELECT_DYNAMICS", [](Session& s) { return s.select_dynamics("mujoco"); }},
+      {"SELECT_DYNAMICS", [](Session& s) { return s.select_dynamics(static_cast<DynamicsBackend>(7)); }},
       {"SELECT_WORK_FRAMES",
        [](Session& s) {
          Iso3 sheared = Iso3::Identity();
@@ -258,7 +258,7 @@ TEST_F(SessionTest, BadArgumentsOfEveryKindChangeNothing) {
   for (const Call& c : bad) {
     const RrsStatus st = checked(*s, c);
     EXPECT_TRUE(st == RrsStatus::InvalidArgument || st == RrsStatus::MotionRefused)
-        << c.service << ": " << rrs_status_name(st);
+        << c.service << ": " << to_string(st);
   }
   ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);  // (the refused targets left nothing queued)
   const std::vector<StepOutput> got = program(*s);
@@ -466,7 +466,7 @@ TEST_F(PointAccuracyTest, WaitsForTheAxesAtAnExactStop) {
   EXPECT_NEAR(t_never, t_ipo + 2 * Session::settle_timeout_s, 0.05);
 }
 
-TEST_F(SessionTest, ResetBringsADivergedSessionBack) {
+TEST_F(SessionTest, ResetBringsAFailedSessionBack) {
   SessionOptions o;
   o.following_error_max = 0.01;  // [rad]: a full-speed PTP lags q̇/K_PP ≈ 0.2 rad, far beyond
   auto opened = Session::initialize(m, o);
@@ -477,12 +477,15 @@ TEST_F(SessionTest, ResetBringsADivergedSessionBack) {
   StepOutput out;
   RrsStatus st = RrsStatus::Ok;
   for (int k = 0; k < 200 && st == RrsStatus::Ok; ++k) st = s.get_next_step(out);
-  ASSERT_EQ(st, RrsStatus::Diverged);
+  ASSERT_EQ(st, RrsStatus::SimulationFailed);
   EXPECT_EQ(s.get_next_step(out), RrsStatus::WrongState);
   EXPECT_EQ(s.set_next_target(ptp(q0)), RrsStatus::WrongState);
-  bool named = false;
-  while (auto msg = s.get_message()) named |= msg->text.find("following error") != std::string::npos;
-  EXPECT_TRUE(named);
+  auto failure = s.get_message();  // the cause, kept in its code and text
+  ASSERT_TRUE(failure);
+  EXPECT_EQ(failure->code, RcsCode::FollowingErrorExceeded);
+  EXPECT_EQ(failure->severity, Severity::Error);
+  EXPECT_NE(failure->text.find("GET_NEXT_STEP: axis A"), std::string::npos) << failure->text;
+  EXPECT_NE(failure->text.find("following error"), std::string::npos) << failure->text;
   ASSERT_EQ(s.reset(), RrsStatus::Ok);
   EXPECT_EQ(s.message_count(), 0);
   EXPECT_EQ(s.get_next_step(out), RrsStatus::FinalStep);  // standing where the command was

@@ -61,10 +61,10 @@ TEST_F(SessionTest, WrongStateAndBadArgumentsAreErrorsThatLeaveTheSessionUsable)
   EXPECT_EQ(s->set_next_target(lin(shifted(Vec3(0, 0.1, 0)))), RrsStatus::Ok);
   EXPECT_EQ(run(*s).back().status, RrsStatus::FinalStep);
   SessionOptions mujoco;
-  mujoco.dynamics = "mujoco";
+  mujoco.dynamics = static_cast<DynamicsBackend>(7);
   auto bad = Session::initialize(m, mujoco);
   ASSERT_FALSE(bad.ok());
-  EXPECT_EQ(bad.error(), "INITIALIZE: dynamics must be \"ode\", \"reference\" or \"none\" (got \"mujoco\")");
+  EXPECT_EQ(bad.error(), "INITIALIZE: dynamics must be \"ode\", \"reference\" or \"none\" (got 7)");
   for (double bad_step : {0.0, -1e-3, std::nan(""), 1.0}) {
     SessionOptions o;
     o.substep_max = bad_step;
@@ -76,7 +76,14 @@ TEST_F(SessionTest, WrongStateAndBadArgumentsAreErrorsThatLeaveTheSessionUsable)
   ASSERT_TRUE(thirds.ok());
   Session::RcsParameter p;
   ASSERT_EQ(thirds.value()->get_rcs_data("substep_s", p), RrsStatus::Ok);
+  EXPECT_EQ(p.contents, "0.0050000000000000001");  // reads back what was set (17 digits: the same double)
+  ASSERT_EQ(thirds.value()->get_rcs_data("control_step_s", p), RrsStatus::Ok);
   EXPECT_DOUBLE_EQ(std::stod(p.contents), 0.004);
+  EXPECT_FALSE(p.writable);
+  ASSERT_EQ(thirds.value()->get_rcs_data("substeps_per_cycle", p), RrsStatus::Ok);
+  EXPECT_EQ(p.contents, "3");
+  EXPECT_EQ(thirds.value()->timing().substeps, 3);
+  EXPECT_DOUBLE_EQ(thirds.value()->timing().substep, 0.004);
 }
 
 TEST_F(SessionTest, FlyByAsksForTheNextTarget) {
@@ -236,8 +243,10 @@ TEST_F(SessionTest, IdentificationKinematicsAndInterpolationTime) {
     EXPECT_EQ(s->set_interpolation_time(bad), RrsStatus::InvalidArgument) << bad;
   ASSERT_EQ(s->set_interpolation_time(0.0041), RrsStatus::Ok);  // 17 equal substeps of at most 0.25 ms
   Session::RcsParameter substep;
-  ASSERT_EQ(s->get_rcs_data("substep_s", substep), RrsStatus::Ok);
+  ASSERT_EQ(s->get_rcs_data("control_step_s", substep), RrsStatus::Ok);
   EXPECT_DOUBLE_EQ(std::stod(substep.contents), 0.0041 / 17);
+  ASSERT_EQ(s->get_rcs_data("substep_s", substep), RrsStatus::Ok);  // the largest, as set
+  EXPECT_DOUBLE_EQ(std::stod(substep.contents), 2.5e-4);
 }
 
 TEST_F(SessionTest, ATcpWrenchIsHeldByTheDrives) {
@@ -279,7 +288,7 @@ TEST_F(SessionTest, MachineDataByParameterIdResetAndTerminate) {
   auto s = open("ode");
   ASSERT_TRUE(s);
   const std::vector<std::string> ids = s->rcs_parameter_ids();
-  EXPECT_EQ(ids.size(), 9u + 6 * 9);
+  EXPECT_EQ(ids.size(), 11u + 6 * 9);
   Session::RcsParameter p;
   for (const std::string& id : ids) EXPECT_EQ(s->get_rcs_data(id, p), RrsStatus::Ok) << id;
   ASSERT_EQ(s->get_rcs_data("A2.K_PP", p), RrsStatus::Ok);
@@ -327,11 +336,11 @@ TEST_F(SessionTest, DynamicsAndWorkFramesChangeBetweenMotions) {
   ASSERT_TRUE(s);
   ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
   ASSERT_EQ(s->set_next_target(ptp(deg({0, 40, -120, 0, 30, 0}))), RrsStatus::Ok);
-  EXPECT_EQ(s->select_dynamics("ode"), RrsStatus::WrongState);  // not while a motion is queued
+  EXPECT_EQ(s->select_dynamics(DynamicsBackend::Ode), RrsStatus::WrongState);  // not while a motion is queued
   std::vector<StepOutput> outs = run(*s);
   EXPECT_EQ(outs.back().following_error.norm(), 0.0);
-  ASSERT_EQ(s->select_dynamics("ode"), RrsStatus::Ok);  // from here on the arm is simulated
-  EXPECT_EQ(s->select_dynamics("mujoco"), RrsStatus::InvalidArgument);
+  ASSERT_EQ(s->select_dynamics(DynamicsBackend::Ode), RrsStatus::Ok);  // from here on the arm is simulated
+  EXPECT_EQ(s->select_dynamics(static_cast<DynamicsBackend>(7)), RrsStatus::InvalidArgument);
   ASSERT_EQ(s->set_next_target(ptp(q0)), RrsStatus::Ok);
   outs = run(*s);
   double lag = 0;
