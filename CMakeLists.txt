@@ -35,11 +35,12 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode>=0.16)
 find_package(SQLite3 REQUIRED)
 find_package(spdlog REQUIRED)
-# Cyclone DDS (CycloneDDS::ddsc, idlc_generate) is needed from the server issue on; it is checked for now so a
-# machine set up by install-deps.sh is known to be complete.
+# Cyclone DDS: the C API (CycloneDDS::ddsc) and idlc (cyclonedds-tools) for the wire types in idl/.
 find_package(CycloneDDS REQUIRED)
 
 add_subdirectory(sim)
+add_subdirectory(idl)
+add_subdirectory(server)
 add_subdirectory(client_cpp)
 
 if(RDS_BUILD_TESTS)

@@ -3,3 +3,7 @@ add_executable(rds cli/main.cpp cli/cli_util.cpp cli/commands_kinematics.cpp cli
                    cli/svg_plot.cpp cli/sim_report.cpp cli/commands_simulate.cpp)
 target_link_libraries(rds PRIVATE rds_session CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(rds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# librds_client: the C++ API over DDS (client/client.hpp).
+add_library(rds_client client/client.cpp client/remote_session.cpp)
+target_link_libraries(rds_client PUBLIC rds_wire)

@@ -6,7 +6,8 @@ function(rds_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE RDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             RDS_CLI="$<TARGET_FILE:rds>")
+                                             RDS_CLI="$<TARGET_FILE:rds>"
+                                             RDS_SERVER="$<TARGET_FILE:rds-server>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
@@ -33,3 +34,4 @@ rds_test(rds_session_tests SOURCES session/session_test.cpp session/session_serv
          session/program_runner_test.cpp LIBS rds_session)
 rds_test(rds_robustness_tests SOURCES robustness/hostile_input_test.cpp LIBS rds_session nlohmann_json::nlohmann_json)
 add_subdirectory(mutation)
+rds_test(rds_server_tests SOURCES server/server_session_test.cpp LIBS rds_client)

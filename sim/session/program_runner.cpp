@@ -18,35 +18,51 @@ Problem check_run_setup(const RunSetup& s) {
   return std::nullopt;
 }
 
-ProgramRunner::ProgramRunner(Session& session, Program program, const RunSetup& setup)
-    : session_(&session), program_(std::move(program)), setup_(setup) {}
+ProgramRunner::ProgramRunner(std::unique_ptr<SessionPort> port, Program program, const RunSetup& setup,
+                             bool collect)
+    : port_(std::move(port)), collect_(collect), program_(std::move(program)), setup_(setup) {}
 
-Expected<ProgramRunner> ProgramRunner::start(Session& s, Program program, const RunSetup& setup) {
+Expected<ProgramRunner> ProgramRunner::start(Session& s, Program program, const RunSetup& setup,
+                                             bool collect) {
+  return start(std::make_unique<LocalPort>(s), s.model(), s.timing().ipo_cycle, std::move(program), setup,
+               collect);
+}
+
+Expected<ProgramRunner> ProgramRunner::start(std::unique_ptr<SessionPort> port, const RobotModel& model,
+                                             double ipo_cycle, Program program, const RunSetup& setup,
+                                             bool collect) {
   if (auto bad = check_run_setup(setup)) return Error{bad->text()};
   if (setup.planner)
     for (MotionSpec& m : program.motions) m.speeds.planner = *setup.planner;
-  auto refused = [&s](const char* service) { return Error{service + (": " + s.get_message()->text)}; };
+  SessionPort& s = *port;
+  auto refused = [&s](const char* field, RrsStatus st) {
+    const std::optional<RcsMessage> msg = s.get_message();
+    const std::string why = msg ? msg->text : s.call_failure();
+    return Error{field + (": " + (why.empty() ? std::string(to_string(st)) : why))};
+  };
   if (setup.payload_kg > 0) {
     Payload p;
     p.mass = setup.payload_kg;
-    p.com = s.model().tool.translation();  // at the TCP, in flange axes
-    if (s.set_payload(p) != RrsStatus::Ok) return refused("payload_kg");
+    p.com = model.tool.translation();  // at the TCP, in flange axes
+    if (const RrsStatus st = s.set_payload(p); st != RrsStatus::Ok) return refused("payload_kg", st);
   }
-  if (s.select_point_accuracy(setup.accuracy) != RrsStatus::Ok) return refused("accuracy");
-  if (s.set_initial_position(program.q_start) != RrsStatus::Ok) return refused("q_start");
-  ProgramRunner r(s, std::move(program), setup);
-  r.settle_steps_ = std::lround(setup.settle_s / s.timing().ipo_cycle);
+  if (const RrsStatus st = s.select_point_accuracy(setup.accuracy); st != RrsStatus::Ok)
+    return refused("accuracy", st);
+  if (const RrsStatus st = s.set_initial_position(program.q_start); st != RrsStatus::Ok)
+    return refused("q_start", st);
+  ProgramRunner r(std::move(port), std::move(program), setup, collect);
+  r.settle_steps_ = std::lround(setup.settle_s / ipo_cycle);
   r.send();
   return r;
 }
 
 bool ProgramRunner::send() {
   if (next_motion_ < program_.motions.size()) {
-    const RrsStatus st = session_->set_next_target(program_.motions[next_motion_++]);
+    const RrsStatus st = port_->set_next_target(program_.motions[next_motion_++]);
     if (st != RrsStatus::Ok) stop(st);
     return true;
   }
-  session_->finish_program();
+  if (const RrsStatus st = port_->finish_program(); static_cast<int>(st) < 0) stop(st);
   finished_ = true;
   return false;
 }
@@ -55,9 +71,13 @@ bool ProgramRunner::stop(RrsStatus status, const std::string& why) {
   over_ = true;
   result_.ok = status == RrsStatus::Ok && why.empty();
   result_.status = status;
-  result_.stopped = why;
+  result_.stopped = why.empty() && static_cast<int>(status) < 0 ? port_->call_failure() : why;
   result_.simulated_s = last_elapsed_;
-  while (auto msg = session_->get_message()) result_.messages.push_back(std::move(*msg));
+  while (collect_)
+    if (auto msg = port_->get_message())
+      result_.messages.push_back(std::move(*msg));
+    else
+      break;
   return false;
 }
 
@@ -68,7 +88,7 @@ bool ProgramRunner::next(StepOutput& out) {
       return stop(RrsStatus::Ok, format_text("the simulation passed its budget of %g s simulated time "
                                              "(max_time_s)",
                                              setup_.max_time_s));
-    const RrsStatus st = session_->get_next_step(out);
+    const RrsStatus st = port_->get_next_step(out);
     if (st == RrsStatus::NeedMoreData) {
       if (finished_)  // the session asks for targets after the end of the program: never loop on it
         return stop(RrsStatus::Ok, "the session asked for more targets after FINISH_PROGRAM");

@@ -3,6 +3,7 @@
 // SET_NEXT_TARGET whenever GET_NEXT_STEP says "need more data" or "final step", FINISH_PROGRAM after the
 // last motion — and watches the robot settle on the last target. `rds simulate`, rds-server's streaming mode
 // and the job workers all run a program through this one loop.
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,18 +28,56 @@ struct RunResult {
   bool ok = false;          // every motion executed and the settling watched
   double cycle_time_s = 0;  // [s] when the last target was reached (0 when the run failed before)
   double simulated_s = 0;   // [s] simulated time at the last step
-  // Why the run stopped early, when it was not a session's failure (a budget): "" otherwise. A session's
-  // failure is the last error among `messages` (its code and motion, as the session queued it).
+  // Why the run stopped early when the session queued no message about it (a budget, a lost server): ""
+  // otherwise. A session's failure is the last error among `messages` (its code and motion, as queued).
   std::string stopped;
   RrsStatus status = RrsStatus::Ok;  // the failing service's status (Ok when ok)
   std::vector<RcsMessage> messages;  // everything the session queued, in order
 };
 
+// The services the runner calls: a Session in this process (LocalPort), or one on rds-server through the
+// client library — the same loop either way.
+class SessionPort {
+ public:
+  virtual ~SessionPort() = default;
+  virtual RrsStatus set_payload(const Payload& payload) = 0;
+  virtual RrsStatus select_point_accuracy(PointAccuracy accuracy) = 0;
+  virtual RrsStatus set_initial_position(const VecX& q) = 0;
+  virtual RrsStatus set_next_target(const MotionSpec& motion) = 0;
+  virtual RrsStatus finish_program() = 0;
+  virtual RrsStatus get_next_step(StepOutput& out) = 0;
+  virtual std::optional<RcsMessage> get_message() = 0;
+  // Why the last call failed when the session queued no message about it (a lost server): "" otherwise.
+  virtual std::string call_failure() const { return {}; }
+};
+
+class LocalPort : public SessionPort {
+ public:
+  explicit LocalPort(Session& s) : s_(s) {}
+  RrsStatus set_payload(const Payload& p) override { return s_.set_payload(p); }
+  RrsStatus select_point_accuracy(PointAccuracy a) override { return s_.select_point_accuracy(a); }
+  RrsStatus set_initial_position(const VecX& q) override { return s_.set_initial_position(q); }
+  RrsStatus set_next_target(const MotionSpec& m) override { return s_.set_next_target(m); }
+  RrsStatus finish_program() override { return s_.finish_program(); }
+  RrsStatus get_next_step(StepOutput& out) override { return s_.get_next_step(out); }
+  std::optional<RcsMessage> get_message() override { return s_.get_message(); }
+
+ private:
+  Session& s_;
+};
+
 class ProgramRunner {
  public:
   // Prepares an initialized session — the planner override, payload, point accuracy, the initial position —
-  // and sends the first target. An error names the setup field or the service that refused.
-  static Expected<ProgramRunner> start(Session& session, Program program, const RunSetup& setup);
+  // and sends the first target. An error names the setup field or the service that refused. `collect`:
+  // the session's messages go into the result at the end (else they stay queued for GET_MESSAGE).
+  static Expected<ProgramRunner> start(Session& session, Program program, const RunSetup& setup,
+                                       bool collect = true);
+  // The same through a port: `model` is the session's machine data (the payload sits at its TCP),
+  // `ipo_cycle` its IPO cycle [s].
+  static Expected<ProgramRunner> start(std::unique_ptr<SessionPort> port, const RobotModel& model,
+                                       double ipo_cycle, Program program, const RunSetup& setup,
+                                       bool collect = true);
 
   // One IPO cycle: true with the step in `out`; false when the run is over (finished or failed; result()).
   bool next(StepOutput& out);
@@ -49,10 +88,11 @@ class ProgramRunner {
   double elapsed_s() const { return last_elapsed_; }
 
  private:
-  ProgramRunner(Session& session, Program program, const RunSetup& setup);
+  ProgramRunner(std::unique_ptr<SessionPort> port, Program program, const RunSetup& setup, bool collect);
   bool send();  // the next target, or FINISH_PROGRAM after the last (false then)
   bool stop(RrsStatus status, const std::string& why = {});
-  Session* session_;
+  std::unique_ptr<SessionPort> port_;
+  bool collect_ = true;
   Program program_;
   RunSetup setup_;
   long settle_steps_ = 0, settled_ = 0;

@@ -85,8 +85,14 @@ std::string Session::remake_world(const std::function<void()>& undo) {
   return bad;
 }
 
+void Session::queue_message(RcsMessage m) {
+  if (messages_.size() >= kMaxQueuedMessages) messages_.pop_front();  // never fetched: the oldest goes
+  messages_.push_back(std::move(m));
+  ++messages_total_;
+}
+
 RrsStatus Session::fail(RrsStatus s, const std::string& text) {
-  messages_.push_back({Severity::Error, RcsCode::InvalidRequest, text, 0});
+  queue_message({Severity::Error, RcsCode::InvalidRequest, text, 0});
   return s;
 }
 
@@ -104,7 +110,7 @@ std::optional<RrsStatus> Session::wrong_state(const char* service, Needs needs) 
 
 void Session::collect_messages() {
   const auto& all = interpolator_->messages();
-  for (; seen_ < all.size(); ++seen_) messages_.push_back(all[seen_]);
+  for (; seen_ < all.size(); ++seen_) queue_message(all[seen_]);
 }
 
 RrsStatus Session::set_initial_position(const VecX& q) {
@@ -247,7 +253,7 @@ bool Session::settled() {
                 "going on",
                 last_.motion, model_->joint_names[k].c_str(), e[k], settle_timeout_s,
                 accuracy_ == PointAccuracy::Fine ? "fine" : "coarse", window_[static_cast<int>(accuracy_)]);
-  messages_.push_back({Severity::Warning, RcsCode::PositioningTimeout, text, last_.motion});
+  queue_message({Severity::Warning, RcsCode::PositioningTimeout, text, last_.motion});
   return stop_settled_ = true;
 }
 
@@ -316,8 +322,8 @@ RrsStatus Session::advance(const IpoSample& target, StepOutput& out) {
     fine_interpolate(last_, target, last_.t + k * dt, fine_);  // sampled with q at the step start
     if (const Status s = loop_->step(fine_.q, fine_.qd, dt); s != Status::Ok) {
       failed_ = true;
-      messages_.push_back({Severity::Error, simulation_failure_code(s),
-                           "GET_NEXT_STEP: " + loop_->error_message(), target.motion});
+      queue_message({Severity::Error, simulation_failure_code(s), "GET_NEXT_STEP: " + loop_->error_message(),
+                     target.motion});
       return RrsStatus::SimulationFailed;
     }
     out.torque_saturated |= loop_->output().saturated;

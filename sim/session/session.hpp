@@ -118,6 +118,11 @@ class Session {
   // GET_MESSAGE: the oldest message not yet fetched.
   std::optional<RcsMessage> get_message();
   int message_count() const { return static_cast<int>(messages_.size()); }
+  // The newest message queued (the one a failed call just queued), left in the queue; nullptr: none.
+  const RcsMessage* newest_message() const { return messages_.empty() ? nullptr : &messages_.back(); }
+  uint64_t messages_queued() const { return messages_total_; }  // ever queued (a failure adds one)
+  // The queue keeps the newest this many messages (a client that never fetches them cannot grow it).
+  static constexpr size_t kMaxQueuedMessages = 1000;
   const RobotModel& model() const { return *model_; }
   const SessionOptions& options() const { return options_; }
   const CycleTiming& timing() const { return timing_; }
@@ -125,6 +130,7 @@ class Session {
  private:
   Session(RobotModelPtr model, const SessionOptions& options, std::vector<CascadeGains> gains);
   RrsStatus fail(RrsStatus s, const std::string& text);
+  void queue_message(RcsMessage m);
   enum class Needs {
     Session,
     Position,
@@ -185,6 +191,7 @@ class Session {
   Payload payload_;
   Vec6 tcp_wrench_ = Vec6::Zero();
   std::deque<RcsMessage> messages_;
+  uint64_t messages_total_ = 0;
 };
 
 }  // namespace rds

@@ -22,8 +22,20 @@ enum class RrsStatus : int {
   // GET_NEXT_STEP: the simulated arm failed — its message's code says how (following error, non-finite or
   // runaway state, solver failure: 211–215); the session needs RESET or SET_INITIAL_POSITION.
   SimulationFailed = -4,
+  // Beyond the session (docs/wire.md): set by rds-server (−10x) and by the client library (−20x).
+  UnknownSession = -101,  // no such session on this server (never opened, terminated or reclaimed)
+  NotOwner = -102,        // the session belongs to another client
+  ServerFull = -103,      // the server hosts as many sessions as its capacity
+  BadRequest = -104,      // malformed: an unknown service, an enumeration value out of range
+  UnknownModel = -105,    // INITIALIZE: no model of that name in the server's model directory
+  ShuttingDown = -106,    // the server is stopping: the call was not run
+  InternalError = -107,   // the session threw; it is left failed (the server goes on)
+  Busy = -108,            // the session is streaming: only STOP_STREAM, GET_MESSAGE and TERMINATE
+  Timeout = -201,         // no reply within the call's timeout (the server is still there)
+  ServerLost = -202,      // the server went away (its liveliness was lost) before replying
+  NoServer = -203,        // no server discovered (or not the one asked for)
 };
-inline constexpr std::array<EnumName<RrsStatus>, 7> kRrsStatusNames = {{
+inline constexpr std::array<EnumName<RrsStatus>, 18> kRrsStatusNames = {{
     {RrsStatus::Ok, "ok"},
     {RrsStatus::FinalStep, "final step"},
     {RrsStatus::NeedMoreData, "need more data"},
@@ -31,6 +43,17 @@ inline constexpr std::array<EnumName<RrsStatus>, 7> kRrsStatusNames = {{
     {RrsStatus::InvalidArgument, "invalid argument"},
     {RrsStatus::MotionRefused, "motion refused"},
     {RrsStatus::SimulationFailed, "simulation failed"},
+    {RrsStatus::UnknownSession, "unknown session"},
+    {RrsStatus::NotOwner, "not owner"},
+    {RrsStatus::ServerFull, "server full"},
+    {RrsStatus::BadRequest, "bad request"},
+    {RrsStatus::UnknownModel, "unknown model"},
+    {RrsStatus::ShuttingDown, "server shutting down"},
+    {RrsStatus::InternalError, "internal error"},
+    {RrsStatus::Busy, "busy"},
+    {RrsStatus::Timeout, "timeout"},
+    {RrsStatus::ServerLost, "server lost"},
+    {RrsStatus::NoServer, "no server"},
 }};
 inline std::string_view to_string(RrsStatus s) {
   return name_in(kRrsStatusNames, s);

@@ -1,0 +1,376 @@
+#include "client_cpp/client/client.hpp"
+
+#include <algorithm>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "idl/endpoints.hpp"
+#include "idl/wire_convert.hpp"
+
+namespace rds::client {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Replies and state samples are filtered where they arrive (Cyclone's reader-side topic filter on this
+// client's own topic entity): a client's cache holds only its own.
+bool own_reply(const void* sample, void* arg) {
+  const auto* r = static_cast<const rds_wire_Reply*>(sample);
+  const auto* id = static_cast<const dds::Guid*>(arg);
+  return r->client_hi == id->hi && r->client_lo == id->lo;
+}
+
+bool own_state(const void* sample, void* arg) {
+  return static_cast<const rds_wire_State*>(sample)->session == *static_cast<const uint64_t*>(arg);
+}
+
+ServerInfo info_of(const rds_wire_Announcement& a) {
+  ServerInfo s;
+  s.id = a.server_id;
+  s.version = a.version;
+  for (uint32_t k = 0; k < a.models._length; ++k) s.models.emplace_back(a.models._buffer[k]);
+  s.sessions = a.sessions, s.capacity = a.capacity, s.threads = a.threads;
+  s.load = a.load;
+  s.address_hints = a.address_hints;
+  s.pid = a.pid;
+  s.missed = a.missed;
+  return s;
+}
+
+Reply failed(RrsStatus status, std::string text) {
+  Reply r;
+  r.status = status;
+  r.text = std::move(text);
+  return r;
+}
+
+}  // namespace
+
+struct Client::Impl {
+  ClientOptions options;
+  dds::Entity participant, reply_topic, request_writer, reply_reader, reply_cond, announce_reader,
+      announce_cond, waitset, stop_guard;
+  wire::Topics topics;
+  dds::Guid id;
+  std::thread receiver;
+  mutable std::mutex mutex;
+  std::condition_variable changed;          // the announcements changed
+  std::map<std::string, ServerInfo> alive;  // by server id
+  std::map<std::string, bool> lost;         // servers seen gone (true: lost, false: withdrawn at shutdown)
+  struct Pending {
+    std::string server;
+    std::promise<Reply> promise;
+  };
+  std::map<int64_t, Pending> pending;
+  int64_t next_seq = 1;
+  bool stopping = false;
+
+  std::string open();
+  void receive();
+  void server_gone(const std::string& server, bool lost_liveliness);
+};
+
+std::string Client::Impl::open() {
+  auto made = [](dds_entity_t h, const char* what, dds::Entity& into) {
+    auto e = dds::made(h, what);
+    if (!e) return e.error();
+    into = std::move(e).value();
+    return std::string();
+  };
+  std::string bad = made(dds_create_participant(options.domain_id, nullptr, nullptr),
+                         "creating the DDS participant", participant);
+  if (!bad.empty()) return bad;
+  auto guid = dds::guid_of(participant.get());
+  if (!guid) return guid.error();
+  id = guid.value();
+  auto t = wire::make_topics(participant.get());
+  if (!t) return t.error();
+  topics = std::move(t).value();
+  // A topic entity of our own for the replies, filtered to this client before the reader is made on it.
+  if (bad =
+          made(dds_create_topic(participant.get(), &rds_wire_Reply_desc, wire::kReplyTopic, nullptr, nullptr),
+               "creating the reply topic", reply_topic);
+      !bad.empty())
+    return bad;
+  dds_set_topic_filter_and_arg(reply_topic.get(), own_reply, &id);
+  const dds_entity_t p = participant.get();
+  for (const auto& [h, what, into] :
+       {std::tuple{dds_create_writer(p, topics.request.get(), wire::request_qos().get(), nullptr),
+                   "creating the request writer", &request_writer},
+        std::tuple{dds_create_reader(p, reply_topic.get(), wire::reply_qos().get(), nullptr),
+                   "creating the reply reader", &reply_reader},
+        std::tuple{dds_create_reader(p, topics.announce.get(), wire::announce_qos().get(), nullptr),
+                   "creating the announcement reader", &announce_reader},
+        std::tuple{dds_create_waitset(p), "creating the waitset", &waitset},
+        std::tuple{dds_create_guardcondition(p), "creating the stop guard", &stop_guard}}) {
+    if (bad = made(h, what, *into); !bad.empty()) return bad;
+  }
+  if (bad = made(dds_create_readcondition(reply_reader.get(), DDS_ANY_STATE), "creating a read condition",
+                 reply_cond);
+      !bad.empty())
+    return bad;
+  if (bad = made(dds_create_readcondition(announce_reader.get(), DDS_ANY_STATE), "creating a read condition",
+                 announce_cond);
+      !bad.empty())
+    return bad;
+  for (const dds::Entity* e : {&reply_cond, &announce_cond, &stop_guard})
+    if (const dds_return_t rc = dds_waitset_attach(waitset.get(), e->get(), e->get()); rc < 0)
+      return dds::failure("attaching to the waitset", rc);
+  receiver = std::thread([this] { receive(); });
+  return {};
+}
+
+void Client::Impl::server_gone(const std::string& server, bool lost_liveliness) {
+  std::vector<std::promise<Reply>> failing;
+  {
+    std::lock_guard lock(mutex);
+    alive.erase(server);
+    lost[server] = lost_liveliness;
+    for (auto it = pending.begin(); it != pending.end();) {
+      if (it->second.server == server) {
+        failing.push_back(std::move(it->second.promise));
+        it = pending.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+  changed.notify_all();
+  for (auto& p : failing)
+    p.set_value(lost_liveliness ? failed(RrsStatus::ServerLost,
+                                         "server " + server + " went away (its liveliness was lost)")
+                                : failed(RrsStatus::ShuttingDown, "server " + server + " shut down"));
+}
+
+void Client::Impl::receive() {
+  for (;;) {
+    dds_attach_t triggered[3];
+    dds_waitset_wait(waitset.get(), triggered, 3, DDS_MSECS(200));
+    {
+      std::lock_guard lock(mutex);
+      if (stopping) return;
+    }
+    dds::take_each<rds_wire_Reply>(reply_cond.get(),
+                                   [this](const rds_wire_Reply& w, const dds_sample_info_t& i) {
+                                     if (!i.valid_data) return;
+                                     Reply r = wire::decode(w);
+                                     std::unique_lock lock(mutex);
+                                     auto it = pending.find(r.seq);
+                                     if (it == pending.end()) return;  // timed out meanwhile
+                                     std::promise<Reply> p = std::move(it->second.promise);
+                                     pending.erase(it);
+                                     lock.unlock();
+                                     p.set_value(std::move(r));
+                                   });
+    std::vector<std::pair<std::string, bool>> gone;
+    dds::take_each<rds_wire_Announcement>(
+        announce_cond.get(), [&](const rds_wire_Announcement& a, const dds_sample_info_t& i) {
+          if (i.valid_data && i.instance_state == DDS_ALIVE_INSTANCE_STATE) {
+            std::lock_guard lock(mutex);
+            alive[a.server_id] = info_of(a);
+            lost.erase(a.server_id);
+            changed.notify_all();
+          } else if (i.instance_state != DDS_ALIVE_INSTANCE_STATE) {
+            gone.emplace_back(a.server_id, i.instance_state == DDS_NOT_ALIVE_NO_WRITERS_INSTANCE_STATE);
+          }
+        });
+    for (const auto& [server, lost_liveliness] : gone) server_gone(server, lost_liveliness);
+  }
+}
+
+Client::Client(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+Expected<std::unique_ptr<Client>> Client::connect(const ClientOptions& options) {
+  if (options.domain_id < 0 || options.domain_id > 232) return Error{"domain id must be in [0, 232]"};
+  if (!(options.timeout_s > 0) || options.timeout_s > 3600) return Error{"timeout must be in (0, 3600] s"};
+  auto impl = std::make_unique<Impl>();
+  impl->options = options;
+  if (const std::string bad = impl->open(); !bad.empty()) return Error{bad};
+  return std::unique_ptr<Client>(new Client(std::move(impl)));
+}
+
+Client::~Client() {
+  {
+    std::lock_guard lock(impl_->mutex);
+    impl_->stopping = true;
+  }
+  dds_set_guardcondition(impl_->stop_guard.get(), true);
+  if (impl_->receiver.joinable()) impl_->receiver.join();
+  for (auto& [seq, p] : impl_->pending)
+    p.promise.set_value(failed(RrsStatus::ServerLost, "the client closed"));
+}
+
+const dds::Guid& Client::id() const {
+  return impl_->id;
+}
+double Client::default_timeout() const {
+  return impl_->options.timeout_s;
+}
+
+std::vector<ServerInfo> Client::servers() const {
+  std::lock_guard lock(impl_->mutex);
+  std::vector<ServerInfo> all;
+  for (const auto& [id, s] : impl_->alive) all.push_back(s);
+  return all;
+}
+
+std::optional<ServerInfo> Client::pick_server(const std::string& id) const {
+  std::lock_guard lock(impl_->mutex);
+  if (id != "auto") {
+    auto it = impl_->alive.find(id);
+    return it == impl_->alive.end() ? std::nullopt : std::optional(it->second);
+  }
+  const ServerInfo* best = nullptr;
+  for (const auto& [name, s] : impl_->alive) {
+    const int free = s.capacity - s.sessions;
+    if (free <= 0) continue;
+    if (!best || free > best->capacity - best->sessions ||
+        (free == best->capacity - best->sessions && s.load < best->load))
+      best = &s;
+  }
+  return best ? std::optional(*best) : std::nullopt;
+}
+
+std::optional<ServerInfo> Client::wait_for_server(const std::string& id, double timeout_s) {
+  const auto until =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  std::unique_lock lock(impl_->mutex);
+  for (;;) {
+    lock.unlock();
+    auto found = pick_server(id);
+    // The server's reply writer must have matched our reader too, else the first reply could be lost.
+    if (found) {
+      dds_subscription_matched_status_t m;
+      dds_get_subscription_matched_status(impl_->reply_reader.get(), &m);
+      dds_publication_matched_status_t w;
+      dds_get_publication_matched_status(impl_->request_writer.get(), &w);
+      if (m.current_count > 0 && w.current_count > 0) return found;
+    }
+    lock.lock();
+    if (impl_->changed.wait_until(lock, std::min(until, Clock::now() + std::chrono::milliseconds(20))) ==
+            std::cv_status::timeout &&
+        Clock::now() >= until)
+      return std::nullopt;
+  }
+}
+
+std::future<Reply> Client::call_async(const std::string& server, Call call) {
+  return start(server, call);
+}
+
+std::future<Reply> Client::start(const std::string& server, Call& call) {
+  std::promise<Reply> promise;
+  std::future<Reply> future = promise.get_future();
+  {
+    std::lock_guard lock(impl_->mutex);
+    call.seq = impl_->next_seq++;
+    call.client = impl_->id;
+    call.server_id = server;
+    if (auto it = impl_->lost.find(server); it != impl_->lost.end() && !impl_->alive.count(server)) {
+      promise.set_value(failed(it->second ? RrsStatus::ServerLost : RrsStatus::ShuttingDown,
+                               "server " + server + (it->second ? " went away" : " shut down")));
+      return future;
+    }
+    impl_->pending[call.seq] = {server, std::move(promise)};
+  }
+  wire::EncodedCall e;
+  wire::encode(call, e);
+  if (const dds_return_t rc = dds_write(impl_->request_writer.get(), &e.sample); rc < 0) {
+    std::lock_guard lock(impl_->mutex);
+    auto it = impl_->pending.find(call.seq);
+    if (it != impl_->pending.end()) {
+      it->second.promise.set_value(failed(RrsStatus::ServerLost, dds::failure("sending the request", rc)));
+      impl_->pending.erase(it);
+    }
+  }
+  return future;
+}
+
+Reply Client::call(const std::string& server, Call call, double timeout_s) {
+  if (timeout_s < 0) timeout_s = impl_->options.timeout_s;
+  std::future<Reply> f = start(server, call);
+  if (f.wait_for(std::chrono::duration<double>(timeout_s)) == std::future_status::ready) return f.get();
+  std::unique_lock lock(impl_->mutex);
+  if (impl_->pending.erase(call.seq) == 0) {  // the reply came just now
+    lock.unlock();
+    return f.get();
+  }
+  const bool gone = !impl_->alive.count(server);
+  return failed(gone ? RrsStatus::ServerLost : RrsStatus::Timeout,
+                std::string(wire::service_name(call.service)) + ": no reply from server " + server +
+                    " within " + format_text("%g s", timeout_s) + (gone ? " (the server is gone)" : ""));
+}
+
+std::pair<Reply, std::unique_ptr<RemoteSession>> Client::open(const std::string& server, const Open& o,
+                                                              double timeout_s) {
+  const std::optional<ServerInfo> picked = pick_server(server);
+  if (!picked)
+    return {
+        failed(RrsStatus::NoServer, server == "auto" ? "INITIALIZE: no server with free capacity discovered"
+                                                     : "INITIALIZE: no server " + server + " discovered"),
+        nullptr};
+  Call c;
+  c.service = rds_wire_INITIALIZE;
+  c.model_name = o.model_name;
+  c.model_json = o.model_json;
+  c.options = o.options;
+  Reply r = call(picked->id, std::move(c), timeout_s);
+  if (r.status != RrsStatus::Ok) return {std::move(r), nullptr};
+  auto s = std::make_unique<RemoteSession>(*this, picked->id, r.session, r.axes);
+  return {std::move(r), std::move(s)};
+}
+
+Reply Client::list_sessions(const std::string& server, double timeout_s) {
+  Call c;
+  c.service = rds_wire_LIST_SESSIONS;
+  return call(server, std::move(c), timeout_s);
+}
+
+struct StateSubscription::Impl {
+  uint64_t session = 0;
+  dds::Entity topic, reader, cond, waitset;
+};
+
+StateSubscription::~StateSubscription() = default;
+
+std::unique_ptr<StateSubscription> Client::subscribe(uint64_t session) {
+  std::unique_ptr<StateSubscription> s(new StateSubscription);
+  s->impl_ = std::make_unique<StateSubscription::Impl>();
+  auto& i = *s->impl_;
+  i.session = session;
+  const dds_entity_t p = impl_->participant.get();
+  i.topic.reset(dds_create_topic(p, &rds_wire_State_desc, wire::kStateTopic, nullptr, nullptr));
+  dds_set_topic_filter_and_arg(i.topic.get(), own_state, &i.session);
+  i.reader.reset(dds_create_reader(p, i.topic.get(), wire::state_qos().get(), nullptr));
+  i.cond.reset(dds_create_readcondition(i.reader.get(), DDS_ANY_STATE));
+  i.waitset.reset(dds_create_waitset(p));
+  dds_waitset_attach(i.waitset.get(), i.cond.get(), 0);
+  return s;
+}
+
+std::optional<StateSample> StateSubscription::next(double timeout_s) {
+  std::optional<StateSample> got;
+  const auto until =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  while (!got) {
+    dds::take_each<rds_wire_State>(
+        impl_->cond.get(),
+        [&](const rds_wire_State& w, const dds_sample_info_t& info) {
+          if (!info.valid_data) return;
+          got = StateSample{w.session,       w.step,         wire::from_wire(w.out),
+                            w.stream_status, w.cycle_time_s, w.stopped};
+        },
+        1);
+    if (got) break;
+    const auto left = until - Clock::now();
+    if (left <= Clock::duration::zero()) break;
+    dds_attach_t t;
+    dds_waitset_wait(impl_->waitset.get(), &t, 1,
+                     std::chrono::duration_cast<std::chrono::nanoseconds>(left).count());
+  }
+  return got;
+}
+
+}  // namespace rds::client

@@ -1,0 +1,38 @@
+#pragma once
+// The four topics of the wire and the QoS of each endpoint (docs/wire.md "Topics and QoS"): the one place
+// both rds-server and the client library take them from, so their QoS always match.
+#include "idl/dds_raii.hpp"
+#include "idl/rds.h"
+
+namespace rds::wire {
+
+inline constexpr const char* kRequestTopic = "rds_request";
+inline constexpr const char* kReplyTopic = "rds_reply";
+inline constexpr const char* kStateTopic = "rds_state";
+inline constexpr const char* kAnnounceTopic = "rds_announce";
+
+// How long a writer counts as alive without a sign of life: a client or server that dies (SIGKILL) is noticed
+// this long after its last heartbeat.
+inline constexpr dds_duration_t kLivelinessLease = DDS_MSECS(1500);
+// Requests or replies one client may have in flight per direction (its window).
+inline constexpr int32_t kCallWindow = 256;
+// The state stream keeps this many steps per session for a slow reader (a gap in State.step shows a loss).
+inline constexpr int32_t kStateDepth = 64;
+
+struct Topics {
+  dds::Entity request, reply, state, announce;
+};
+Expected<Topics> make_topics(dds_entity_t participant);
+
+// Requests: reliable, in order per client (keyed by client), kCallWindow deep; the writer's liveliness tells
+// the server when a client has gone; unregister, not dispose, when a client closes.
+const dds::Qos& request_qos();
+// Replies: the same, kCallWindow deep; the server's liveliness tells clients it has gone.
+const dds::Qos& reply_qos();
+// State stream: reliable keep-last kStateDepth per session, volatile (a viewer sees from when it joined).
+const dds::Qos& state_qos();
+// Announcement: reliable, transient-local keep-last 1 per server (a client joining later gets it), with
+// liveliness: a server that dies drops out of the clients' lists.
+const dds::Qos& announce_qos();
+
+}  // namespace rds::wire

@@ -1,0 +1,115 @@
+// rds-server: hosts virtual robot controllers over DDS (docs/server.md). SIGTERM / SIGINT stop it within a
+// second: no new calls, queued ones answered "server shutting down", sessions terminated, exit 0.
+#include <pthread.h>
+#include <signal.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "server/server.hpp"
+
+#ifndef RDS_MODELS_DIR
+#define RDS_MODELS_DIR "models"
+#endif
+
+namespace {
+
+int serve(rds::server::ServerConfig config) {
+  spdlog::set_level(spdlog::level::from_str(config.log_level));
+  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
+  // The signals go to one thread that waits for them; every other thread (DDS's, the workers) has them
+  // blocked, so nothing runs in a signal handler.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  auto created = rds::server::Server::create(config);
+  if (!created) {
+    std::fprintf(stderr, "rds-server: %s\n", created.error().c_str());
+    return 1;
+  }
+  rds::server::Server& server = *created.value();
+  std::thread waiter([&] {
+    int sig = 0;
+    sigwait(&signals, &sig);
+    spdlog::info("rds-server {}: {} received, shutting down", server.id(),
+                 sig == SIGTERM ? "SIGTERM" : "SIGINT");
+    server.stop();
+  });
+  server.run();
+  if (waiter.joinable()) {
+    pthread_kill(waiter.native_handle(), SIGTERM);  // stopped another way: release the waiter
+    waiter.join();
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  rds::server::ServerConfig config;
+  config.models_dir = RDS_MODELS_DIR;
+  std::string config_file;
+  CLI::App app{"rds-server: virtual robot controllers (RRS services) over Cyclone DDS; docs/server.md"};
+  app.add_option("--config", config_file, "JSON file with any of the options below (flags given win)");
+  auto* domain = app.add_option("--domain", config.domain_id, "DDS domain id, 0..232 (default 0)");
+  auto* id =
+      app.add_option("--server-id", config.server_id, "the name clients address (default <host>-<pid>)");
+  auto* capacity = app.add_option("--capacity", config.capacity, "sessions hosted at once (default 64)");
+  auto* threads = app.add_option("--threads", config.threads, "worker threads (default 0: one per core)");
+  auto* models = app.add_option(
+      "--models", config.models_dir,
+      "directory of the model files INITIALIZE opens by name (default " + std::string(RDS_MODELS_DIR) + ")");
+  auto* pace =
+      app.add_option("--pace", config.pace,
+                     "streaming pace when a client asks for the server's: 1 real time (default), 0 as "
+                     "fast as possible, k: k times real time");
+  auto* reclaim = app.add_option("--reclaim", config.reclaim_s,
+                                 "a client silent this long loses its sessions [s] (default 60)");
+  auto* load_log = app.add_option("--load-log", config.load_log_s,
+                                  "period of the load line in the log [s] (default 10, 0: none)");
+  auto* level = app.add_option("--log-level", config.log_level, "trace, debug, info (default), warn, error");
+  auto* hints = app.add_option("--address-hints", config.address_hints, "text announced to clients as it is");
+  app.footer(
+      "DDS: CYCLONEDDS_URI configures Cyclone (interfaces, peers, security); e.g. loopback only:\n"
+      "  CYCLONEDDS_URI='<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces></General>'");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (!config_file.empty()) {  // the file first, then the flags given on top
+    rds::server::ServerConfig flags = config;
+    auto read = rds::server::read_config_file(config_file, config);
+    if (!read) {
+      std::fprintf(stderr, "rds-server: --config: %s\n", read.error().c_str());
+      return 2;
+    }
+    config = read.value();
+    if (domain->count()) config.domain_id = flags.domain_id;
+    if (id->count()) config.server_id = flags.server_id;
+    if (capacity->count()) config.capacity = flags.capacity;
+    if (threads->count()) config.threads = flags.threads;
+    if (models->count()) config.models_dir = flags.models_dir;
+    if (pace->count()) config.pace = flags.pace;
+    if (reclaim->count()) config.reclaim_s = flags.reclaim_s;
+    if (load_log->count()) config.load_log_s = flags.load_log_s;
+    if (level->count()) config.log_level = flags.log_level;
+    if (hints->count()) config.address_hints = flags.address_hints;
+  }
+  if (const std::string bad = rds::server::check_config(config); !bad.empty()) {
+    std::fprintf(stderr, "rds-server: %s\n", bad.c_str());
+    return 2;
+  }
+  std::error_code ec;
+  if (!std::filesystem::is_directory(config.models_dir, ec)) {
+    std::fprintf(stderr, "rds-server: --models: %s is not a directory\n", config.models_dir.c_str());
+    return 2;
+  }
+  return serve(config);
+}

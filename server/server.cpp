@@ -1,0 +1,258 @@
+#include "server/server.hpp"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <array>
+#include <filesystem>
+#include <thread>
+
+#include "idl/wire_convert.hpp"
+#include "server/hosted.hpp"
+
+namespace rds::server {
+
+Server::Server(const ServerConfig& config) : config_(config) {}
+
+Expected<std::unique_ptr<Server>> Server::create(const ServerConfig& config) {
+  if (const std::string bad = check_config(config); !bad.empty()) return Error{bad};
+  std::unique_ptr<Server> s(new Server(config));
+  if (s->config_.server_id.empty()) {
+    char host[64] = "rds";
+    gethostname(host, sizeof host - 1);
+    s->config_.server_id = std::string(host) + "-" + std::to_string(getpid());
+  }
+  if (s->config_.threads == 0) s->config_.threads = std::max(1u, std::thread::hardware_concurrency());
+  if (const std::string bad = s->open_dds(); !bad.empty()) return Error{bad};
+  s->pool_ = std::make_unique<WorkerPool>(s->config_.threads);
+  s->announce();
+  return s;
+}
+
+Server::~Server() {
+  stop();
+  if (pool_) pool_->stop();
+}
+
+std::string Server::open_dds() {
+  auto made = [](dds_entity_t h, const char* what, dds::Entity& into) {
+    auto e = dds::made(h, what);
+    if (!e) return e.error();
+    into = std::move(e).value();
+    return std::string();
+  };
+  std::string bad = made(dds_create_participant(config_.domain_id, nullptr, nullptr),
+                         "creating the DDS participant", participant_);
+  if (!bad.empty()) return bad;
+  auto topics = wire::make_topics(participant_.get());
+  if (!topics) return topics.error();
+  topics_ = std::move(topics).value();
+  const dds_entity_t p = participant_.get();
+  for (const auto& [h, what, into] :
+       {std::tuple{dds_create_reader(p, topics_.request.get(), wire::request_qos().get(), nullptr),
+                   "creating the request reader", &request_reader_},
+        std::tuple{dds_create_writer(p, topics_.reply.get(), wire::reply_qos().get(), nullptr),
+                   "creating the reply writer", &reply_writer_},
+        std::tuple{dds_create_writer(p, topics_.state.get(), wire::state_qos().get(), nullptr),
+                   "creating the state writer", &state_writer_},
+        std::tuple{dds_create_writer(p, topics_.announce.get(), wire::announce_qos().get(), nullptr),
+                   "creating the announcement writer", &announce_writer_},
+        std::tuple{dds_create_waitset(p), "creating the waitset", &waitset_},
+        std::tuple{dds_create_guardcondition(p), "creating the stop guard", &stop_guard_}}) {
+    if (bad = made(h, what, *into); !bad.empty()) return bad;
+  }
+  // Every sample state: valid requests, and the invalid samples that say a client's writer has gone.
+  if (bad = made(dds_create_readcondition(request_reader_.get(), DDS_ANY_STATE),
+                 "creating the read condition", request_cond_);
+      !bad.empty())
+    return bad;
+  for (const dds::Entity* e : {&request_cond_, &stop_guard_})
+    if (const dds_return_t rc = dds_waitset_attach(waitset_.get(), e->get(), e->get()); rc < 0)
+      return dds::failure("attaching to the waitset", rc);
+  return {};
+}
+
+void Server::stop() {
+  if (stopping_.exchange(true)) return;
+  if (stop_guard_) dds_set_guardcondition(stop_guard_.get(), true);
+}
+
+void Server::run() {
+  spdlog::info("rds-server {} serving on domain {}: {} sessions at most, {} worker threads, models from {}",
+               config_.server_id, config_.domain_id, config_.capacity, config_.threads, config_.models_dir);
+  last_periodic_ = last_load_log_ = Clock::now();
+  auto take_requests = [this] {
+    while (dds::take_each<rds_wire_Request>(
+               request_cond_.get(),
+               [this](const rds_wire_Request& r, const dds_sample_info_t& info) { dispatch(r, info); }) > 0) {
+    }
+  };
+  while (!stopping_) {
+    dds_attach_t triggered[2];
+    dds_waitset_wait(waitset_.get(), triggered, 2, DDS_MSECS(100));
+    take_requests();
+    if (Clock::now() - last_periodic_ >= std::chrono::seconds(1)) periodic();
+  }
+  // Shutting down: the announcement goes, what is queued is answered "server shutting down" (the strands'
+  // tasks see stopping_), then every session is terminated.
+  announce(true);
+  take_requests();
+  pool_->stop();
+  std::vector<std::shared_ptr<Hosted>> all;
+  {
+    std::lock_guard lock(sessions_mutex_);
+    for (auto& [id, h] : sessions_) all.push_back(h);
+    sessions_.clear();
+  }
+  for (const auto& h : all) {
+    if (h->session) h->session->terminate();
+    h->closed = true;
+  }
+  spdlog::info("rds-server {} stopped: {} sessions terminated", config_.server_id, all.size());
+}
+
+void Server::dispatch(const rds_wire_Request& r, const dds_sample_info_t& info) {
+  const dds::Guid client{r.client_hi, r.client_lo};
+  if (!info.valid_data) {  // the client's writer is gone (closed, or its liveliness lost)
+    if (info.instance_state != DDS_ALIVE_INSTANCE_STATE) {
+      reclaim(client, false);
+      last_seen_.erase(client);
+    }
+    return;
+  }
+  if (config_.server_id != r.server_id) return;  // for another server on the domain
+  last_seen_[client] = Clock::now();
+  wire::Call call;
+  const Problem bad = wire::decode(r, call);
+  if (stopping_ || bad) {
+    wire::Reply reply = reply_to(call);
+    reply.status = stopping_ ? RrsStatus::ShuttingDown : RrsStatus::BadRequest;
+    reply.text = stopping_ ? "the server is shutting down" : bad->text();
+    send(reply);
+    return;
+  }
+  route(std::move(call));
+}
+
+wire::Reply Server::reply_to(const wire::Call& call) const {
+  wire::Reply r;
+  r.client = call.client;
+  r.seq = call.seq;
+  r.session = call.session;
+  r.service = call.service;
+  return r;
+}
+
+bool Server::reader_matched(const dds::Guid& client) {
+  {
+    std::lock_guard lock(matched_mutex_);
+    if (matched_.count(client)) return true;
+  }
+  dds_instance_handle_t handles[256];
+  const dds_return_t n = dds_get_matched_subscriptions(reply_writer_.get(), handles, 256);
+  bool found = false;
+  std::lock_guard lock(matched_mutex_);
+  for (dds_return_t k = 0; k < std::min<dds_return_t>(n, 256); ++k) {
+    dds_builtintopic_endpoint_t* e = dds_get_matched_subscription_data(reply_writer_.get(), handles[k]);
+    if (!e) continue;
+    const dds::Guid g = dds::guid_of(e->participant_key);  // a client is its participant
+    matched_.insert(g);
+    found |= g == client;
+    dds_builtintopic_free_endpoint(e);
+  }
+  return found;
+}
+
+void Server::send(const wire::Reply& reply) {
+  // A reply written before this writer has matched the client's reader would be lost (dds.md §2.3): wait a
+  // little for the match, as a new client's first request can arrive before it.
+  for (int k = 0; k < 20 && !reader_matched(reply.client); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  wire::EncodedReply e;
+  wire::encode(reply, e);
+  if (const dds_return_t rc = dds_write(reply_writer_.get(), &e.sample); rc < 0)
+    spdlog::warn("reply {} to client {}: {}", reply.seq, reply.client.hex(), dds_strretcode(rc));
+}
+
+void Server::publish(Hosted& h, const StepOutput& out, int32_t stream_status, double cycle_time,
+                     const std::string& stopped) {
+  rds_wire_State s{};
+  s.session = h.id;
+  s.step = ++h.state_seq;
+  wire::to_wire(out, s.out);
+  s.stream_status = stream_status;
+  s.cycle_time_s = cycle_time;
+  wire::copy_text(s.stopped, stopped);
+  dds_write(state_writer_.get(), &s);
+}
+
+std::vector<std::string> Server::model_names() const {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& f : std::filesystem::directory_iterator(config_.models_dir, ec))
+    if (f.path().extension() == ".json") names.push_back(f.path().stem().string());
+  std::sort(names.begin(), names.end());
+  if (names.size() > 256) names.resize(256);
+  return names;
+}
+
+void Server::announce(bool withdraw) {
+  const std::vector<std::string> models = model_names();
+  std::vector<std::array<char, 129>> names(models.size());  // the IDL's string<128>
+  for (size_t k = 0; k < models.size(); ++k) {
+    const size_t n = std::min<size_t>(models[k].size(), 128);
+    models[k].copy(names[k].data(), n);
+    names[k][n] = '\0';
+  }
+  rds_wire_Announcement a{};
+  wire::copy_text(a.server_id, config_.server_id);
+  wire::copy_text(a.version, "rds-server 0.4 (RRS-I over DDS, rds-wire/1)");
+  a.models._maximum = a.models._length = static_cast<uint32_t>(names.size());
+  a.models._buffer = reinterpret_cast<char(*)[129]>(names.data());
+  {
+    std::lock_guard lock(sessions_mutex_);
+    a.sessions = static_cast<int32_t>(sessions_.size());
+  }
+  a.capacity = config_.capacity;
+  a.load = load_;
+  a.threads = config_.threads;
+  wire::copy_text(a.address_hints, config_.address_hints);
+  a.pid = getpid();
+  a.missed = missed_total_;
+  if (withdraw)
+    dds_writedispose(announce_writer_.get(), &a);
+  else
+    dds_write(announce_writer_.get(), &a);
+}
+
+void Server::periodic() {
+  const auto now = Clock::now();
+  load_ = pool_->take_load();
+  announce();
+  // Clients silent for reclaim_s lose their on-demand sessions (a streaming session is in use).
+  for (auto it = last_seen_.begin(); it != last_seen_.end();) {
+    if (std::chrono::duration<double>(now - it->second).count() <= config_.reclaim_s) {
+      ++it;
+    } else if (reclaim(it->first, true)) {
+      it->second = now;  // it has a stream running: looked at again one reclaim time later
+      ++it;
+    } else {
+      it = last_seen_.erase(it);
+    }
+  }
+  if (config_.load_log_s > 0 &&
+      std::chrono::duration<double>(now - last_load_log_).count() >= config_.load_log_s) {
+    last_load_log_ = now;
+    size_t open = 0, streaming = 0;
+    {
+      std::lock_guard lock(sessions_mutex_);
+      open = sessions_.size();
+      for (auto& [id, h] : sessions_) streaming += h->mode == static_cast<int>(Mode::Streaming);
+    }
+    spdlog::info("load: {} sessions ({} streaming) of {}, workers {:.0f} % busy, {} paced steps late in all",
+                 open, streaming, config_.capacity, 100 * load_, missed_total_.load());
+  }
+  last_periodic_ = now;
+}
+
+}  // namespace rds::server

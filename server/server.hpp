@@ -1,0 +1,76 @@
+#pragma once
+// rds-server: many virtual robot controllers (sessions) in one process, served over DDS (docs/server.md,
+// docs/wire.md). One dispatcher thread waits on a waitset for requests (no work in Cyclone's listeners) and
+// routes each to its session's strand on the worker pool; replies and state samples are written from the
+// workers. A session that fails or throws is reported and left in its error state; nothing one client sends
+// stops the others.
+#include <atomic>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <unordered_map>
+
+#include "idl/calls.hpp"
+#include "idl/endpoints.hpp"
+#include "server/server_config.hpp"
+#include "server/worker_pool.hpp"
+
+namespace rds::server {
+
+struct Hosted;
+
+class Server {
+ public:
+  static Expected<std::unique_ptr<Server>> create(const ServerConfig& config);
+  ~Server();
+  // Serves until stop(); then stops accepting, answers what is queued with "server shutting down",
+  // withdraws the announcement, terminates every session and returns.
+  void run();
+  void stop();  // from any thread (not from a signal handler)
+  const std::string& id() const { return config_.server_id; }
+
+ private:
+  explicit Server(const ServerConfig& config);
+  std::string open_dds();
+  void dispatch(const rds_wire_Request& request, const dds_sample_info_t& info);
+  void route(wire::Call call);
+  void open_session(wire::Call call);
+  void list_sessions(const wire::Call& call);
+  void run_call(const std::shared_ptr<Hosted>& h, const wire::Call& call);
+  void start_stream(const std::shared_ptr<Hosted>& h, const wire::Call& call, wire::Reply& reply);
+  void stream_step(const std::shared_ptr<Hosted>& h);
+  void publish(Hosted& h, const StepOutput& out, int32_t stream_status = 0, double cycle_time = 0,
+               const std::string& stopped = {});
+  void close_session(const std::shared_ptr<Hosted>& h, const char* why);
+  // Closes the client's sessions; idle: not those it is streaming (returns whether there are such).
+  bool reclaim(const dds::Guid& client, bool idle);
+  void periodic();
+  void announce(bool withdraw = false);
+  void send(const wire::Reply& reply);
+  bool reader_matched(const dds::Guid& client);
+  wire::Reply reply_to(const wire::Call& call) const;
+  Expected<RobotModelPtr> model_named(const std::string& name);
+  std::vector<std::string> model_names() const;
+
+  ServerConfig config_;
+  std::unique_ptr<WorkerPool> pool_;
+  dds::Entity participant_, request_reader_, request_cond_, reply_writer_, state_writer_, announce_writer_,
+      waitset_, stop_guard_;
+  wire::Topics topics_;
+  std::atomic<bool> stopping_{false};
+  std::mutex sessions_mutex_;
+  std::unordered_map<uint64_t, std::shared_ptr<Hosted>> sessions_;
+  uint64_t next_session_ = 1;
+  std::map<dds::Guid, Clock::time_point> last_seen_;  // dispatcher thread only
+  std::mutex matched_mutex_;
+  std::set<dds::Guid> matched_;  // clients whose reply reader the reply writer has matched
+  std::mutex models_mutex_;
+  std::map<std::string, RobotModelPtr> models_;
+  std::atomic<uint64_t> missed_total_{0};
+  double load_ = 0;
+  Clock::time_point started_ = Clock::now(), last_periodic_, last_load_log_;
+};
+
+}  // namespace rds::server

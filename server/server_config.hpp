@@ -1,0 +1,28 @@
+#pragma once
+// What rds-server is told at start (docs/server.md "Options"): by flags, and by an optional JSON config file
+// with the same names (a flag given wins over the file).
+#include <string>
+
+#include "sim/core/expected.hpp"
+
+namespace rds::server {
+
+struct ServerConfig {
+  int domain_id = 0;               // DDS domain [0, 232]; CYCLONEDDS_URI configures the rest
+  std::string server_id;           // the name clients address ("": <host>-<pid>)
+  int capacity = 64;               // sessions hosted at once, [1, 100000]
+  int threads = 0;                 // worker threads (0: one per core)
+  std::string models_dir;          // the models INITIALIZE opens by name ("": <install>/share/rds/models)
+  double pace = 1.0;               // streaming pace when a START_STREAM asks for the server's (< 0)
+  double reclaim_s = 60;           // a client silent this long loses its sessions [s], (0, 1e6]
+  double load_log_s = 10;          // period of the load line in the log [s] (0: none)
+  std::string log_level = "info";  // trace, debug, info, warn, error
+  std::string address_hints;       // announced as they are (e.g. "lo 127.0.0.1")
+};
+
+// The config file's values over `base`: "<file>: <pointer>: <what>" for an unknown key or a bad value.
+Expected<ServerConfig> read_config_file(const std::string& path, ServerConfig base);
+// The values in their ranges; "" or "<option>: <what>".
+std::string check_config(const ServerConfig& c);
+
+}  // namespace rds::server

@@ -1,0 +1,101 @@
+// rds-server over real DDS on loopback: a program driven through the wire gives the trace of the same
+// program in this process, number for number; a session opened on machine data sent inline; the server's
+// announcement.
+#include <gtest/gtest.h>
+
+#include "sim/core/input_text.hpp"
+#include "sim/model/load_model.hpp"
+#include "sim/rcs/program_json.hpp"
+#include "sim/session/run_trace.hpp"
+#include "tests/server/server_fixture.hpp"
+
+namespace rds {
+namespace {
+
+using test::ServerTest;
+
+std::string source(const std::string& rel) {
+  return std::string(RDS_SOURCE_DIR) + "/" + rel;
+}
+
+TEST_F(ServerTest, AnnouncesItselfWithItsModelsAndCapacity) {
+  const auto s = client_->pick_server("rds-test");
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->capacity, 64);
+  EXPECT_EQ(s->sessions, 0);
+  EXPECT_EQ(s->pid, server_->pid());
+  EXPECT_NE(std::find(s->models.begin(), s->models.end(), "puma560"), s->models.end());
+  EXPECT_NE(std::find(s->models.begin(), s->models.end(), "kr16"), s->models.end());
+}
+
+// The same program, run here and on the server through the same runner: every step equal.
+TEST_F(ServerTest, AProgramOverTheWireIsTheLocalRunNumberForNumber) {
+  auto m = load_model_file(source("models/puma560.json"));
+  ASSERT_TRUE(m.ok()) << m.error();
+  auto program = load_program(source("models/programs/puma_corner.json"), *m.value());
+  ASSERT_TRUE(program.ok());
+  SessionOptions options;
+  options.planner = program->settings;
+  RunSetup setup;
+  setup.settle_s = 0.1;
+
+  auto local = Session::initialize(m.value(), options);
+  ASSERT_TRUE(local.ok());
+  auto run_local = ProgramRunner::start(*local.value(), *program, setup);
+  ASSERT_TRUE(run_local.ok());
+  std::vector<StepOutput> here;
+  StepOutput o;
+  while (run_local.value().next(o)) here.push_back(o);
+  ASSERT_TRUE(run_local.value().result().ok);
+
+  client::Client::Open open = model("puma560");
+  open.options = options;
+  auto [reply, remote] = client_->open("rds-test", open);
+  ASSERT_EQ(reply.status, RrsStatus::Ok) << reply.text;
+  ASSERT_TRUE(remote);
+  EXPECT_EQ(reply.axes, 6);
+  EXPECT_EQ(reply.robot, m.value()->name);
+  auto run_remote = ProgramRunner::start(std::make_unique<client::RemotePort>(*remote), *m.value(),
+                                         program->settings.ipo_cycle, *program, setup);
+  ASSERT_TRUE(run_remote.ok()) << run_remote.error();
+  std::vector<StepOutput> there;
+  while (run_remote.value().next(o)) there.push_back(o);
+  const RunResult& r = run_remote.value().result();
+  ASSERT_TRUE(r.ok) << r.stopped;
+  EXPECT_EQ(r.cycle_time_s, run_local.value().result().cycle_time_s);
+  ASSERT_EQ(there.size(), here.size());
+  for (size_t k = 0; k < here.size(); ++k) {
+    ASSERT_EQ(there[k].elapsed_s, here[k].elapsed_s) << k;
+    ASSERT_EQ(there[k].q_cmd, here[k].q_cmd) << k;
+    ASSERT_EQ(there[k].q_act, here[k].q_act) << k;
+    ASSERT_EQ(there[k].tau_motor, here[k].tau_motor) << k;
+    ASSERT_TRUE(there[k].X_act.matrix() == here[k].X_act.matrix()) << k;
+    ASSERT_EQ(there[k].status, here[k].status) << k;
+  }
+  EXPECT_EQ(r.messages.size(), run_local.value().result().messages.size());
+}
+
+TEST_F(ServerTest, MachineDataSentInlineOpensASessionOrNamesWhatIsWrong) {
+  auto text = read_text_file(source("models/kr16.json"), 1 << 22, "model file");
+  ASSERT_TRUE(text.ok());
+  client::Client::Open open;
+  open.model_json = *text;
+  open.options.dynamics = DynamicsBackend::None;
+  auto [ok, s] = client_->open("rds-test", open);
+  ASSERT_EQ(ok.status, RrsStatus::Ok) << ok.text;
+  EXPECT_EQ(s->robot_stamp().stamp.manipulator, ok.robot);
+  // A value out of range: the same located error `rds model check` gives.
+  std::string bad = *text;
+  const size_t at = bad.find("\"mass_kg\"");
+  ASSERT_NE(at, std::string::npos);
+  bad.insert(bad.find_first_of("0123456789", at), "-");
+  open.model_json = bad;
+  auto [refused, none] = client_->open("rds-test", open);
+  EXPECT_EQ(refused.status, RrsStatus::InvalidArgument);
+  EXPECT_FALSE(none);
+  EXPECT_NE(refused.text.find("INITIALIZE: machine data: /joints/0/link/mass_kg: "), std::string::npos)
+      << refused.text;
+}
+
+}  // namespace
+}  // namespace rds
