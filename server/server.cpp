@@ -219,10 +219,13 @@ void Server::announce(bool withdraw) {
   wire::copy_text(a.address_hints, config_.address_hints);
   a.pid = getpid();
   a.missed = missed_total_;
-  if (withdraw)
-    dds_writedispose(announce_writer_.get(), &a);
-  else
+  a.shutting_down = withdraw;
+  if (withdraw) {  // said first, then disposed: a client tells a shutdown from a lost server
     dds_write(announce_writer_.get(), &a);
+    dds_writedispose(announce_writer_.get(), &a);
+  } else {
+    dds_write(announce_writer_.get(), &a);
+  }
 }
 
 void Server::periodic() {

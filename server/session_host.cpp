@@ -192,8 +192,8 @@ void Server::run_call(const std::shared_ptr<Hosted>& h, const wire::Call& call) 
     reply.text = h->broken;
     spdlog::error("session {}: {}", h->id, h->broken);
   }
-  send(reply);
-  if (call.service == rds_wire_TERMINATE) close_session(h, "terminated by its client");
+  if (call.service == rds_wire_TERMINATE) close_session(h, "terminated by its client");  // the slot is free
+  send(reply);                                                                           // before the reply
 }
 
 void Server::start_stream(const std::shared_ptr<Hosted>& h, const wire::Call& call, wire::Reply& reply) {
@@ -231,11 +231,11 @@ void Server::stream_step(const std::shared_ptr<Hosted>& h) {
       h->elapsed_s = out.elapsed_s;
       publish(*h, out);
     } else {
-      const RunResult& r = h->runner->result();
+      const RunResult r = h->runner->result();
       const int32_t status = r.ok ? 1 : !r.stopped.empty() ? -1000 : static_cast<int32_t>(r.status);
-      publish(*h, out, status, r.cycle_time_s, r.stopped);
-      h->mode = static_cast<int>(r.ok ? Mode::StreamDone : Mode::Failed);
+      h->mode = static_cast<int>(r.ok ? Mode::StreamDone : Mode::Failed);  // before a reader hears of the end
       h->runner.reset();
+      publish(*h, out, status, r.cycle_time_s, r.stopped);
       spdlog::info("session {} stream ended: {} after {:.3f} s simulated", h->id,
                    r.ok                ? std::string("every motion executed")
                    : r.stopped.empty() ? to_string(r.status)

@@ -34,4 +34,9 @@ rds_test(rds_session_tests SOURCES session/session_test.cpp session/session_serv
          session/program_runner_test.cpp LIBS rds_session)
 rds_test(rds_robustness_tests SOURCES robustness/hostile_input_test.cpp LIBS rds_session nlohmann_json::nlohmann_json)
 add_subdirectory(mutation)
-rds_test(rds_server_tests SOURCES server/server_session_test.cpp LIBS rds_client)
+add_executable(rds_test_client server/test_client_main.cpp)
+target_link_libraries(rds_test_client PRIVATE rds_client)
+rds_test(rds_server_tests SOURCES server/server_session_test.cpp server/server_services_test.cpp
+         server/server_robustness_test.cpp server/server_load_test.cpp LIBS rds_client)
+target_compile_definitions(rds_server_tests PRIVATE RDS_TEST_CLIENT="$<TARGET_FILE:rds_test_client>")
+add_dependencies(rds_server_tests rds-server rds_test_client)

@@ -167,13 +167,19 @@ void Client::Impl::receive() {
     std::vector<std::pair<std::string, bool>> gone;
     dds::take_each<rds_wire_Announcement>(
         announce_cond.get(), [&](const rds_wire_Announcement& a, const dds_sample_info_t& i) {
-          if (i.valid_data && i.instance_state == DDS_ALIVE_INSTANCE_STATE) {
+          if (i.valid_data && a.shutting_down) {
+            gone.emplace_back(a.server_id, false);
+          } else if (i.valid_data && i.instance_state == DDS_ALIVE_INSTANCE_STATE) {
             std::lock_guard lock(mutex);
             alive[a.server_id] = info_of(a);
             lost.erase(a.server_id);
             changed.notify_all();
           } else if (i.instance_state != DDS_ALIVE_INSTANCE_STATE) {
-            gone.emplace_back(a.server_id, i.instance_state == DDS_NOT_ALIVE_NO_WRITERS_INSTANCE_STATE);
+            std::lock_guard lock(mutex);  // not alive without saying it stops: lost (its lease ran out)
+            const bool said =
+                lost.count(a.server_id) ||
+                std::any_of(gone.begin(), gone.end(), [&](const auto& g) { return g.first == a.server_id; });
+            if (!said) gone.emplace_back(a.server_id, true);
           }
         });
     for (const auto& [server, lost_liveliness] : gone) server_gone(server, lost_liveliness);
@@ -371,6 +377,21 @@ std::optional<StateSample> StateSubscription::next(double timeout_s) {
                      std::chrono::duration_cast<std::chrono::nanoseconds>(left).count());
   }
   return got;
+}
+
+}  // namespace rds::client
+
+namespace rds::client {
+
+bool StateSubscription::wait_matched(double timeout_s) {
+  const auto until =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+  for (;;) {
+    dds_subscription_matched_status_t m;
+    if (dds_get_subscription_matched_status(impl_->reader.get(), &m) == 0 && m.current_count > 0) return true;
+    if (Clock::now() >= until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
 }
 
 }  // namespace rds::client

@@ -91,6 +91,8 @@ class StateSubscription {
   ~StateSubscription();
   // The next sample within timeout_s, or nullopt.
   std::optional<StateSample> next(double timeout_s);
+  // Until the server's state writer has matched this reader (samples written before are not seen).
+  bool wait_matched(double timeout_s);
 
  private:
   friend class Client;

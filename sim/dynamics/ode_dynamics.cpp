@@ -77,7 +77,11 @@ OdeDynamics::OdeDynamics(RobotModelPtr model, const OdeOptions& options)
     : model_(std::move(model)), ode_(options), q_(VecX::Zero(model_->nq)), qd_(VecX::Zero(model_->nq)) {}
 
 OdeDynamics::~OdeDynamics() {
-  if (world_) dWorldDestroy(world_);  // destroys the bodies and joints too
+  if (world_) {
+    dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
+    dWorldDestroy(world_);  // destroys the bodies and joints too
+  }
+  if (threading_) dThreadingFreeImplementation(threading_);
 }
 
 Expected<std::unique_ptr<OdeDynamics>> OdeDynamics::create(RobotModelPtr model, const OdeOptions& options) {
@@ -98,6 +102,12 @@ Expected<std::unique_ptr<OdeDynamics>> OdeDynamics::create(RobotModelPtr model, 
 Status OdeDynamics::build() {
   const RobotModel& m = *model_;
   world_ = dWorldCreate();
+  threading_ = dThreadingAllocateSelfThreadedImplementation();
+  if (!threading_) {
+    message_ = "ODE could not allocate the world's stepping";
+    return Status::SolverFailed;
+  }
+  dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_), threading_);
   dWorldSetGravity(world_, m.gravity.x(), m.gravity.y(), m.gravity.z());
   dWorldSetERP(world_, ode_.erp);
   dWorldSetCFM(world_, ode_.cfm);

@@ -18,6 +18,7 @@
 struct dxWorld;
 struct dxBody;
 struct dxJoint;
+struct dxThreadingImplementation;
 
 namespace rds {
 
@@ -67,6 +68,9 @@ class OdeDynamics final : public Dynamics {
   std::string message_;
 
   dxWorld* world_ = nullptr;
+  // The world's own stepping "threading" (single-threaded): ODE's default one is shared by every world and
+  // not thread-safe, so two sessions stepping on two server threads would corrupt it.
+  dxThreadingImplementation* threading_ = nullptr;
   std::vector<dxBody*> bodies_;     // (nq) link i at its COM
   std::vector<dxJoint*> hinges_;    // (nq)
   std::vector<dxJoint*> armature_;  // (nq) AMotor: −A·q̈ − B·q̇

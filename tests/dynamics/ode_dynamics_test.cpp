@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <thread>
+
 #include "sim/dynamics/aba.hpp"
 #include "sim/dynamics/crba.hpp"
 #include "sim/dynamics/energy.hpp"
@@ -45,6 +47,26 @@ TEST(OdeDynamics, AccelerationsEqualReferenceForwardDynamics) {
       EXPECT_LT(max_rel(a_ode, a_ref), 1e-4) << file << " k = " << k;
     }
   }
+}
+
+// rds-server steps many sessions' worlds on several threads at once, and a session's world on whichever
+// worker runs it: two worlds stepped side by side on two threads give bit for bit what each gives alone.
+TEST(OdeDynamics, WorldsStepOnSeveralThreadsAtOnceAsEachAlone) {
+  const RobotModelPtr m = test::load("puma560.json");
+  ASSERT_TRUE(m);
+  auto swing = [&](int steps) {
+    auto ode = make_ode(m);
+    RobotState s{0, m->home, VecX::Zero(m->nq), VecX::Zero(m->nq)};
+    for (int k = 0; k < steps; ++k)
+      if (ode->step(s, VecX::Constant(m->nq, 0.5), 2.5e-4) != Status::Ok) break;
+    return s.q;
+  };
+  const VecX alone = swing(2000);
+  std::vector<VecX> got(4);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) threads.emplace_back([&, t] { got[t] = swing(2000); });
+  for (std::thread& t : threads) t.join();
+  for (const VecX& q : got) EXPECT_EQ(q, alone);
 }
 
 TEST(OdeDynamics, ToolWrenchAndPayloadInAccelerations) {

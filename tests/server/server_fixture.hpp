@@ -56,6 +56,19 @@ class DomainLock {
   int domain_ = 0;
 };
 
+// fork + exec with everything built before the fork (this process has DDS threads: the child may only exec).
+inline pid_t spawn(std::vector<std::string> args) {
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
 class ServerProcess {
  public:
   ServerProcess(int domain, const std::string& id, std::vector<std::string> extra = {}) : id_(id) {
@@ -69,14 +82,7 @@ class ServerProcess {
                                      "--log-level",
                                      "warn"};
     args.insert(args.end(), extra.begin(), extra.end());
-    pid_ = fork();
-    if (pid_ == 0) {
-      std::vector<char*> argv;
-      for (std::string& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
+    pid_ = spawn(args);
   }
   ~ServerProcess() { stop(); }
   pid_t pid() const { return pid_; }

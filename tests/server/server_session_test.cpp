@@ -97,5 +97,92 @@ TEST_F(ServerTest, MachineDataSentInlineOpensASessionOrNamesWhatIsWrong) {
       << refused.text;
 }
 
+// The steps of puma_corner run in this process: what every stream is checked against.
+struct Reference {
+  RobotModelPtr model;
+  Program program;
+  std::vector<StepOutput> steps;
+  RunResult result;
+};
+
+Reference reference(DynamicsBackend dynamics) {
+  Reference r;
+  r.model = load_model_file(source("models/puma560.json")).value();
+  r.program = load_program(source("models/programs/puma_corner.json"), *r.model).value();
+  SessionOptions o;
+  o.dynamics = dynamics;
+  o.planner = r.program.settings;
+  auto s = Session::initialize(r.model, o);
+  auto run = ProgramRunner::start(*s.value(), r.program, RunSetup{});
+  StepOutput out;
+  while (run.value().next(out)) r.steps.push_back(out);
+  r.result = run.value().result();
+  return r;
+}
+
+// START_STREAM: the server runs the program; a subscriber sees every step, equal to the local run's, and
+// the last sample says how it ended. Paced at 4× real time it takes the program's time / 4 with no late step.
+void stream(test::ServerTest& t, client::Client& c, const std::string& server, double pace,
+            const Reference& ref) {
+  client::Client::Open open;
+  open.model_name = "puma560";
+  open.options.planner = ref.program.settings;
+  auto [r, s] = c.open(server, open);
+  ASSERT_TRUE(s) << r.text;
+  auto sub = c.subscribe(s->id());
+  ASSERT_TRUE(sub->wait_matched(10));
+  const auto t0 = std::chrono::steady_clock::now();
+  const client::Reply started = s->start_stream(ref.program, RunSetup{}, pace);
+  ASSERT_EQ(started.status, RrsStatus::Ok) << started.text;
+  EXPECT_EQ(s->get_next_step().status, RrsStatus::Busy);  // the server drives it now
+  uint64_t last = 0, gaps = 0;
+  std::optional<client::StateSample> end;
+  while (auto sample = sub->next(10)) {
+    ASSERT_GT(sample->step, last);
+    gaps += sample->step - last - 1;
+    last = sample->step;
+    if (sample->stream_status != 0) {
+      end = sample;
+      break;
+    }
+    const StepOutput& want = ref.steps.at(sample->step - 1);
+    ASSERT_EQ(sample->out.elapsed_s, want.elapsed_s) << sample->step;
+    ASSERT_EQ(sample->out.q_act, want.q_act) << sample->step;
+    ASSERT_EQ(sample->out.tau_motor, want.tau_motor) << sample->step;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(end) << "the stream did not end";
+  EXPECT_EQ(end->stream_status, 1) << end->stopped;
+  EXPECT_EQ(end->cycle_time_s, ref.result.cycle_time_s);
+  EXPECT_EQ(last, ref.steps.size() + 1);  // every step, then the end
+  const client::Reply list = c.list_sessions(server);
+  ASSERT_EQ(list.sessions.size(), 1u);
+  EXPECT_EQ(list.sessions[0].mode, 3);  // stream done
+  EXPECT_EQ(list.sessions[0].steps, ref.steps.size());
+  if (pace > 0) {
+    EXPECT_EQ(gaps, 0u);
+    // Late steps: none on a quiet machine (bench_server measures that); a CI machine running other tests
+    // beside this one may delay a few by more than a cycle (3 ms here).
+    EXPECT_LE(list.sessions[0].missed, ref.steps.size() / 20);
+    EXPECT_NEAR(wall, ref.result.simulated_s / pace, 0.15 * ref.result.simulated_s / pace + 0.3);
+  }
+  std::printf("stream at pace %g: %zu steps in %.2f s wall, %llu missed by this reader\n", pace,
+              ref.steps.size(), wall, static_cast<unsigned long long>(gaps));
+  // After the stream: the messages are the session's, and it can be driven again.
+  EXPECT_EQ(s->get_message().status, RrsStatus::Ok);
+  EXPECT_EQ(s->reset().status, RrsStatus::Ok);
+  (void)t;
+}
+
+TEST_F(ServerTest, StreamingAsFastAsPossibleGivesEveryStepOfTheLocalRun) {
+  const Reference ref = reference(DynamicsBackend::Ode);
+  stream(*this, *client_, server_->id(), 0, ref);
+}
+
+TEST_F(ServerTest, StreamingPacedTakesTheProgramsTimeWithNoLateStep) {
+  const Reference ref = reference(DynamicsBackend::Ode);
+  stream(*this, *client_, server_->id(), 4, ref);
+}
+
 }  // namespace
 }  // namespace rds
