@@ -2,6 +2,7 @@
 // second: no new calls, queued ones answered "server shutting down", sessions terminated, exit 0.
 #include <pthread.h>
 #include <signal.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -19,6 +20,7 @@
 namespace {
 
 int serve(rds::server::ServerConfig config) {
+  spdlog::set_default_logger(spdlog::stderr_color_mt("rds-server"));  // the log on stderr, as a service's
   spdlog::set_level(spdlog::level::from_str(config.log_level));
   spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
   // The signals go to one thread that waits for them; every other thread (DDS's, the workers) has them

@@ -9,6 +9,7 @@ void add_dynamics_commands(CLI::App& app);    // id, fd, mass, demo
 void add_swing_command(CLI::App& app);        // swing
 void add_design_command(CLI::App& app);       // design
 void add_plan_command(CLI::App& app);         // plan
-void add_simulate_command(CLI::App& app);     // simulate
+void add_simulate_command(CLI::App& app);     // simulate (local or --server)
+void add_remote_commands(CLI::App& app);      // servers, sessions
 
 }  // namespace rds::cli

@@ -13,7 +13,9 @@
 
 #include "client_cpp/cli/cli_util.hpp"
 #include "client_cpp/cli/commands.hpp"
+#include "client_cpp/cli/remote.hpp"
 #include "client_cpp/cli/sim_report.hpp"
+#include "sim/core/input_text.hpp"
 #include "sim/dynamics/dynamics_data.hpp"
 #include "sim/kinematics/forward_kinematics.hpp"
 #include "sim/rcs/program_json.hpp"
@@ -25,6 +27,7 @@ namespace {
 
 struct Args {
   std::string model, program, planner, out, svg;
+  RemoteArgs remote;  // --server: run on rds-server instead of in this process
   DynamicsBackend dynamics = DynamicsBackend::Ode;
   RunSetup setup;
   double substep_s = SessionOptions{}.substep_max;
@@ -61,21 +64,50 @@ std::string setup_flag(const std::string& field) {
   return field;
 }
 
+// Where a run happens: a session in this process, or one on rds-server (the same machine data, sent inline).
+struct Where {
+  std::unique_ptr<Session> local;
+  client::Client* client = nullptr;  // remote: connected, the server found
+  std::string server;
+  std::string model_text;  // the model file as read: the server validates it as `rds model check` does
+  std::unique_ptr<client::RemoteSession> remote;
+};
+
+std::unique_ptr<SessionPort> open_port(const RobotModelPtr& m, const SessionOptions& options, Where& w) {
+  if (!w.client) {
+    auto opened = Session::initialize(m, options);
+    if (!opened) throw UsageError(opened.error());
+    w.local = std::move(opened).value();
+    return std::make_unique<LocalPort>(*w.local);
+  }
+  client::Client::Open open;
+  open.model_json = w.model_text;
+  open.options = options;
+  auto [reply, session] = w.client->open(w.server, open);
+  if (!session) {
+    const std::string text = reply.text + " (" + std::string(to_string(reply.status)) + ")";
+    if (reply.status == RrsStatus::InvalidArgument) throw UsageError(text);
+    throw std::runtime_error(text);
+  }
+  w.remote = std::move(session);
+  return std::make_unique<client::RemotePort>(*w.remote);
+}
+
 // One run of the program with `planner` (none: the program's own); the summary. `failure` says why it
 // stopped early ("" when it ran to the end), located in the program file.
 nlohmann::json simulate_once(const RobotModelPtr& m, const Program& program, const Args& a,
                              std::optional<ProfileKind> planner, const std::string& csv_path,
-                             const std::string& svg_path, RunTrace& trace, std::string& failure) {
+                             const std::string& svg_path, RunTrace& trace, std::string& failure,
+                             Where& where) {
   SessionOptions options;
   options.dynamics = a.dynamics;
   options.planner = program.settings;
   options.velocity_feedforward = a.feedforward;
   options.substep_max = a.substep_s;
-  auto opened = Session::initialize(m, options);
-  if (!opened) throw UsageError(opened.error());
   RunSetup setup = a.setup;
   setup.planner = planner;
-  auto started = ProgramRunner::start(*opened.value(), program, setup);
+  auto started =
+      ProgramRunner::start(open_port(m, options, where), *m, program.settings.ipo_cycle, program, setup);
   if (!started) throw UsageError(started.error());
   ProgramRunner& runner = started.value();
   std::optional<OutputFile> csv_file;
@@ -145,11 +177,21 @@ void run_simulate(const Args& a) {
   if (auto bad = check_run_setup(a.setup)) throw UsageError(setup_flag(bad->field) + ": " + bad->what);
   if (const std::string bad = check_substep(loaded->settings.ipo_cycle, a.substep_s); !bad.empty())
     throw UsageError("--substep: " + bad);
+  std::unique_ptr<client::Client> client;
+  Where where;
+  if (!a.remote.server.empty()) {
+    auto text = read_text_file(a.model, kMaxModelFileBytes, "model file");
+    if (!text) throw UsageError(text.error());
+    client = connect_client(a.remote);
+    where.server = find_server(*client, a.remote).id;
+    where.client = client.get();
+    where.model_text = std::move(text).value();
+  }
   std::string failure;
   if (a.planner != "both") {
     RunTrace trace(m->nq);
     const std::optional<ProfileKind> planner = value_in(kProfileKindNames, a.planner);  // "": the program's
-    print_json(simulate_once(m, *loaded, a, planner, a.out, a.svg, trace, failure));
+    print_json(simulate_once(m, *loaded, a, planner, a.out, a.svg, trace, failure, where));
     if (!failure.empty()) throw std::runtime_error(failure);
     return;
   }
@@ -160,8 +202,9 @@ void run_simulate(const Args& a) {
   std::string first_failure;
   for (int k = 0; k < 2; ++k) {
     const std::string name(to_string(planners[k]));
+    Where run = {nullptr, where.client, where.server, where.model_text, nullptr};
     runs[k] = simulate_once(m, *loaded, a, planners[k], a.out.empty() ? "" : with_suffix(a.out, name),
-                            a.svg.empty() ? "" : with_suffix(a.svg, name), traces[k], failure);
+                            a.svg.empty() ? "" : with_suffix(a.svg, name), traces[k], failure, run);
     if (first_failure.empty() && !failure.empty()) first_failure = name + " planner: " + failure;
   }
   nlohmann::json out = {{"planner", {"smooth", "ramp"}}};
@@ -218,6 +261,9 @@ void add_simulate_command(CLI::App& app) {
   sub->add_option(
       "--out", a->out,
       "CSV per IPO step: t, q_cmd, q_act, qd_act, tau_motor per axis, tcp_cmd_x/y/z, tcp_act_x/y/z, status");
+  add_remote_options(sub, a->remote, true,
+                     "run on rds-server: a server id, or auto (the least loaded); the model file is sent as "
+                     "machine data, the output is the local run's");
   sub->callback([a] { run_simulate(*a); });
 }
 

@@ -174,6 +174,40 @@ void stream(test::ServerTest& t, client::Client& c, const std::string& server, d
   (void)t;
 }
 
+std::string slurp(const std::string& path) {
+  auto t = read_text_file(path, 1 << 26, "output");
+  return t ? *t : "(unreadable " + path + ")";
+}
+
+// `rds simulate --server` prints what the local run prints, byte for byte: the JSON summary and the CSV.
+TEST_F(ServerTest, TheCliSimulatesOnTheServerWithTheLocalRunsOutput) {
+  const std::string dir = ::testing::TempDir(), args = " simulate --model " + source("models/puma560.json") +
+                                                       " --program " +
+                                                       source("models/programs/puma_corner.json");
+  const std::string remote = " --server " + server_->id() + " --domain " + std::to_string(domain_.domain());
+  ASSERT_EQ(std::system((RDS_CLI + args + " --out " + dir + "l.csv > " + dir + "l.json").c_str()), 0);
+  ASSERT_EQ(std::system((RDS_CLI + args + remote + " --out " + dir + "r.csv > " + dir + "r.json").c_str()),
+            0);
+  EXPECT_EQ(slurp(dir + "r.json"), slurp(dir + "l.json"));
+  EXPECT_EQ(slurp(dir + "r.csv"), slurp(dir + "l.csv"));
+  EXPECT_GT(slurp(dir + "l.csv").size(), 100000u);
+  // A server that is not there: exit 1 with the servers seen.
+  const std::string absent = " --server nowhere --wait 0.5 --domain " + std::to_string(domain_.domain());
+  EXPECT_EQ(WEXITSTATUS(std::system((RDS_CLI + args + absent + " 2> " + dir + "e.txt").c_str())), 1);
+  EXPECT_NE(slurp(dir + "e.txt")
+                .find("no server nowhere discovered within 0.5 s on domain " +
+                      std::to_string(domain_.domain()) + " (servers seen: rds-test (0/64))"),
+            std::string::npos)
+      << slurp(dir + "e.txt");
+  // rds servers: the table.
+  ASSERT_EQ(std::system((std::string(RDS_CLI) + " servers --wait 1 --domain " +
+                         std::to_string(domain_.domain()) + " > " + dir + "s.txt")
+                            .c_str()),
+            0);
+  EXPECT_NE(slurp(dir + "s.txt").find("rds-test"), std::string::npos) << slurp(dir + "s.txt");
+  EXPECT_NE(slurp(dir + "s.txt").find("kr16,planar2,puma560"), std::string::npos) << slurp(dir + "s.txt");
+}
+
 TEST_F(ServerTest, StreamingAsFastAsPossibleGivesEveryStepOfTheLocalRun) {
   const Reference ref = reference(DynamicsBackend::Ode);
   stream(*this, *client_, server_->id(), 0, ref);
