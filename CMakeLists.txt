@@ -7,6 +7,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the layers go into the shared librds_client too
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -42,6 +43,24 @@ add_subdirectory(sim)
 add_subdirectory(idl)
 add_subdirectory(server)
 add_subdirectory(client_cpp)
+
+# Install: the rds and rds-server commands, the models, and the client package (find_package(rds), rds::client
+# with the headers under include/rds); client_cpp/examples builds against it.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS rds rds-server RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS rds_client_shared EXPORT rdsTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY sim/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rds/sim FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY idl/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rds/idl FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${PROJECT_BINARY_DIR}/idl/rds.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rds/idl)
+install(FILES client_cpp/client/client.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rds/client_cpp/client)
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rds/models)
+install(EXPORT rdsTargets NAMESPACE rds:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rds)
+configure_package_config_file(cmake/rdsConfig.cmake.in ${PROJECT_BINARY_DIR}/rdsConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rds)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/rdsConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/rdsConfig.cmake ${PROJECT_BINARY_DIR}/rdsConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rds)
 
 if(RDS_BUILD_TESTS)
   enable_testing()

@@ -51,11 +51,21 @@ int serve(rds::server::ServerConfig config) {
   return 0;
 }
 
+// The source tree's models (a build), else <prefix>/share/rds/models beside an installed bin/rds-server.
+std::string default_models_dir(const char* argv0) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(RDS_MODELS_DIR, ec)) return RDS_MODELS_DIR;
+  const std::filesystem::path exe = std::filesystem::canonical("/proc/self/exe", ec);
+  const std::filesystem::path installed =
+      (ec ? std::filesystem::path(argv0) : exe).parent_path().parent_path() / "share" / "rds" / "models";
+  return installed.string();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   rds::server::ServerConfig config;
-  config.models_dir = RDS_MODELS_DIR;
+  config.models_dir = default_models_dir(argv[0]);
   std::string config_file;
   CLI::App app{"rds-server: virtual robot controllers (RRS services) over Cyclone DDS; docs/server.md"};
   app.add_option("--config", config_file, "JSON file with any of the options below (flags given win)");
@@ -66,7 +76,7 @@ int main(int argc, char** argv) {
   auto* threads = app.add_option("--threads", config.threads, "worker threads (default 0: one per core)");
   auto* models = app.add_option(
       "--models", config.models_dir,
-      "directory of the model files INITIALIZE opens by name (default " + std::string(RDS_MODELS_DIR) + ")");
+      "directory of the model files INITIALIZE opens by name (default " + config.models_dir + ")");
   auto* pace =
       app.add_option("--pace", config.pace,
                      "streaming pace when a client asks for the server's: 1 real time (default), 0 as "

@@ -40,3 +40,12 @@ rds_test(rds_server_tests SOURCES server/server_session_test.cpp server/server_s
          server/server_robustness_test.cpp server/server_load_test.cpp LIBS rds_client)
 target_compile_definitions(rds_server_tests PRIVATE RDS_TEST_CLIENT="$<TARGET_FILE:rds_test_client>")
 add_dependencies(rds_server_tests rds-server rds_test_client)
+
+# The install tree: find_package(rds) from a fresh prefix builds and runs client_cpp/examples/olp_loop.
+if(RDS_SANITIZE)
+  set(rds_example_link_flags "-fsanitize=address,undefined")
+endif()
+add_test(NAME Install.PackageBuildsAndRunsTheOlpLoop
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 "${rds_example_link_flags}")
+set_tests_properties(Install.PackageBuildsAndRunsTheOlpLoop PROPERTIES TIMEOUT 300)
