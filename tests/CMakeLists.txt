@@ -40,6 +40,7 @@ rds_test(rds_server_tests SOURCES server/server_session_test.cpp server/server_s
          server/server_robustness_test.cpp server/server_load_test.cpp LIBS rds_client)
 target_compile_definitions(rds_server_tests PRIVATE RDS_TEST_CLIENT="$<TARGET_FILE:rds_test_client>")
 add_dependencies(rds_server_tests rds-server rds_test_client)
+rds_test(rds_server_parts_tests SOURCES server/server_parts_test.cpp LIBS rds_server_core)
 
 # The install tree: find_package(rds) from a fresh prefix builds and runs client_cpp/examples/olp_loop.
 if(RDS_SANITIZE)

@@ -57,6 +57,11 @@ TEST_F(ServerTest, UnknownSessionsModelsAndServicesAreRefusedWithTheirCode) {
   client::Client::Open both = model("puma560");
   both.model_json = "{}";
   EXPECT_EQ(client_->open(server_->id(), both).first.status, RrsStatus::InvalidArgument);
+  client::Client::Open huge;
+  huge.model_json = "{\"name\": \"" + std::string(1536 * 1024, 'x') + "\"}";  // 1.5 MiB of machine data
+  const Reply big = client_->open(server_->id(), huge).first;
+  EXPECT_EQ(big.status, RrsStatus::InvalidArgument);
+  EXPECT_EQ(big.text, "INITIALIZE: model_json is larger than 1 MiB");
   client::Client::Open bad_options = model("puma560");
   bad_options.options.substep_max = -1;
   const Reply opts = client_->open(server_->id(), bad_options).first;

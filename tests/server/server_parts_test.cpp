@@ -1,0 +1,98 @@
+// The server's parts without DDS: the worker pool's strands (one task of a session at a time, in order;
+// sessions in parallel; timed tasks on time) and the configuration (file, flags, ranges).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <fstream>
+#include <thread>
+
+#include "server/server_config.hpp"
+#include "server/worker_pool.hpp"
+
+namespace rds::server {
+namespace {
+
+TEST(WorkerPool, AStrandRunsItsTasksOneAtATimeInOrderAndStrandsRunInParallel) {
+  WorkerPool pool(2);
+  constexpr int kStrands = 8, kTasks = 200;
+  std::vector<std::shared_ptr<Strand>> strands;
+  std::vector<std::vector<int>> order(kStrands);
+  std::vector<std::atomic<int>> inside(kStrands);
+  std::atomic<int> overlap{0}, parallel{0}, running{0};
+  for (int s = 0; s < kStrands; ++s) strands.push_back(std::make_shared<Strand>());
+  for (int k = 0; k < kTasks; ++k)
+    for (int s = 0; s < kStrands; ++s)
+      pool.post(strands[s], [&, s, k] {
+        if (inside[s]++ != 0) overlap++;  // two tasks of one strand at once: never
+        if (running++ > 0) parallel++;    // tasks of different strands at once: yes, on two workers
+        order[s].push_back(k);            // (only this strand's tasks touch order[s])
+        std::this_thread::sleep_for(std::chrono::microseconds(20));  // long enough to overlap
+        running--;
+        inside[s]--;
+      });
+  pool.stop();  // runs everything queued, then joins
+  EXPECT_EQ(overlap, 0);
+  EXPECT_GT(parallel, 0);
+  for (int s = 0; s < kStrands; ++s) {
+    ASSERT_EQ(order[s].size(), static_cast<size_t>(kTasks));
+    for (int k = 0; k < kTasks; ++k) EXPECT_EQ(order[s][k], k);
+  }
+  EXPECT_LE(pool.take_load(), 1.0);
+}
+
+TEST(WorkerPool, ATimedTaskRunsWhenDueNotBefore) {
+  WorkerPool pool(1);
+  auto strand = std::make_shared<Strand>();
+  std::atomic<bool> done{false};
+  Clock::time_point ran;
+  const auto due = Clock::now() + std::chrono::milliseconds(30);
+  pool.post_at(due, strand, [&] {
+    ran = Clock::now();
+    done = true;
+  });
+  while (!done) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_GE(ran, due);
+  EXPECT_LT(ran - due, std::chrono::milliseconds(20));
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(ServerConfig, TheFileSetsWhatItNamesAndRefusesUnknownKeysAndBadValuesByPointer) {
+  ServerConfig base;
+  auto c = read_config_file(write("good.json", R"({"domain_id": 7, "capacity": 200, "reclaim_s": 300,
+                                                   "server_id": "cell1", "log_level": "warn"})"),
+                            base);
+  ASSERT_TRUE(c.ok()) << c.error();
+  EXPECT_EQ(c->domain_id, 7);
+  EXPECT_EQ(c->capacity, 200);
+  EXPECT_EQ(c->reclaim_s, 300);
+  EXPECT_EQ(c->server_id, "cell1");
+  EXPECT_EQ(c->threads, base.threads);  // not named: unchanged
+  EXPECT_EQ(check_config(*c), "");
+  const std::string unknown = write("unknown.json", R"({"capacity": 3, "colour": 1})");
+  auto u = read_config_file(unknown, base);
+  ASSERT_FALSE(u.ok());
+  EXPECT_EQ(u.error().rfind(unknown + ": /colour: unknown field", 0), 0u) << u.error();
+  auto d = read_config_file(write("domain.json", R"({"domain_id": 300})"), base);
+  ASSERT_FALSE(d.ok());
+  EXPECT_NE(d.error().find("/domain_id: "), std::string::npos) << d.error();
+  auto missing = read_config_file("/nonexistent/rds.json", base);
+  EXPECT_FALSE(missing.ok());
+  ServerConfig bad;
+  bad.pace = std::nan("");
+  EXPECT_EQ(check_config(bad).rfind("--pace: ", 0), 0u);
+  bad = {};
+  bad.server_id = "cell 1";
+  EXPECT_EQ(check_config(bad).rfind("--server-id: ", 0), 0u);
+  bad = {};
+  bad.reclaim_s = HUGE_VAL;
+  EXPECT_EQ(check_config(bad).rfind("--reclaim: ", 0), 0u);
+}
+
+}  // namespace
+}  // namespace rds::server
