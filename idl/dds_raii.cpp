@@ -14,6 +14,12 @@ Expected<Entity> made(dds_entity_t handle, const char* doing) {
   return Entity(handle);
 }
 
+std::string make_into(dds_entity_t handle, const char* doing, Entity& into) {
+  if (handle < 0) return failure(doing, handle);
+  into = Entity(handle);
+  return {};
+}
+
 std::string Guid::hex() const {
   char text[40];
   std::snprintf(text, sizeof text, "%016llx%016llx", static_cast<unsigned long long>(hi),

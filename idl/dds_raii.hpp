@@ -41,6 +41,8 @@ class Entity {
 
 // The entity, or the failure naming what was being made.
 Expected<Entity> made(dds_entity_t handle, const char* doing);
+// The same into `into`: "" when made, else the failure.
+std::string make_into(dds_entity_t handle, const char* doing, Entity& into);
 
 // QoS in one expression: Qos().reliable().keep_last(8).transient_local().
 class Qos {

@@ -35,14 +35,8 @@ Server::~Server() {
 }
 
 std::string Server::open_dds() {
-  auto made = [](dds_entity_t h, const char* what, dds::Entity& into) {
-    auto e = dds::made(h, what);
-    if (!e) return e.error();
-    into = std::move(e).value();
-    return std::string();
-  };
-  std::string bad = made(dds_create_participant(config_.domain_id, nullptr, nullptr),
-                         "creating the DDS participant", participant_);
+  std::string bad = dds::make_into(dds_create_participant(config_.domain_id, nullptr, nullptr),
+                                   "creating the DDS participant", participant_);
   if (!bad.empty()) return bad;
   auto topics = wire::make_topics(participant_.get());
   if (!topics) return topics.error();
@@ -59,11 +53,11 @@ std::string Server::open_dds() {
                    "creating the announcement writer", &announce_writer_},
         std::tuple{dds_create_waitset(p), "creating the waitset", &waitset_},
         std::tuple{dds_create_guardcondition(p), "creating the stop guard", &stop_guard_}}) {
-    if (bad = made(h, what, *into); !bad.empty()) return bad;
+    if (bad = dds::make_into(h, what, *into); !bad.empty()) return bad;
   }
   // Every sample state: valid requests, and the invalid samples that say a client's writer has gone.
-  if (bad = made(dds_create_readcondition(request_reader_.get(), DDS_ANY_STATE),
-                 "creating the read condition", request_cond_);
+  if (bad = dds::make_into(dds_create_readcondition(request_reader_.get(), DDS_ANY_STATE),
+                           "creating the read condition", request_cond_);
       !bad.empty())
     return bad;
   for (const dds::Entity* e : {&request_cond_, &stop_guard_})

@@ -73,14 +73,8 @@ struct Client::Impl {
 };
 
 std::string Client::Impl::open() {
-  auto made = [](dds_entity_t h, const char* what, dds::Entity& into) {
-    auto e = dds::made(h, what);
-    if (!e) return e.error();
-    into = std::move(e).value();
-    return std::string();
-  };
-  std::string bad = made(dds_create_participant(options.domain_id, nullptr, nullptr),
-                         "creating the DDS participant", participant);
+  std::string bad = dds::make_into(dds_create_participant(options.domain_id, nullptr, nullptr),
+                                   "creating the DDS participant", participant);
   if (!bad.empty()) return bad;
   auto guid = dds::guid_of(participant.get());
   if (!guid) return guid.error();
@@ -89,9 +83,9 @@ std::string Client::Impl::open() {
   if (!t) return t.error();
   topics = std::move(t).value();
   // A topic entity of our own for the replies, filtered to this client before the reader is made on it.
-  if (bad =
-          made(dds_create_topic(participant.get(), &rds_wire_Reply_desc, wire::kReplyTopic, nullptr, nullptr),
-               "creating the reply topic", reply_topic);
+  if (bad = dds::make_into(
+          dds_create_topic(participant.get(), &rds_wire_Reply_desc, wire::kReplyTopic, nullptr, nullptr),
+          "creating the reply topic", reply_topic);
       !bad.empty())
     return bad;
   dds_set_topic_filter_and_arg(reply_topic.get(), own_reply, &id);
@@ -105,14 +99,14 @@ std::string Client::Impl::open() {
                    "creating the announcement reader", &announce_reader},
         std::tuple{dds_create_waitset(p), "creating the waitset", &waitset},
         std::tuple{dds_create_guardcondition(p), "creating the stop guard", &stop_guard}}) {
-    if (bad = made(h, what, *into); !bad.empty()) return bad;
+    if (bad = dds::make_into(h, what, *into); !bad.empty()) return bad;
   }
-  if (bad = made(dds_create_readcondition(reply_reader.get(), DDS_ANY_STATE), "creating a read condition",
-                 reply_cond);
+  if (bad = dds::make_into(dds_create_readcondition(reply_reader.get(), DDS_ANY_STATE),
+                           "creating a read condition", reply_cond);
       !bad.empty())
     return bad;
-  if (bad = made(dds_create_readcondition(announce_reader.get(), DDS_ANY_STATE), "creating a read condition",
-                 announce_cond);
+  if (bad = dds::make_into(dds_create_readcondition(announce_reader.get(), DDS_ANY_STATE),
+                           "creating a read condition", announce_cond);
       !bad.empty())
     return bad;
   for (const dds::Entity* e : {&reply_cond, &announce_cond, &stop_guard})

@@ -15,6 +15,15 @@ using test::SessionTest;
 
 class RunnerTest : public SessionTest {
  protected:
+  // The program run to its end on a session; the result.
+  static RunResult run_out(Session& s, const Program& p) {
+    auto started = ProgramRunner::start(s, p, RunSetup{});
+    EXPECT_TRUE(started.ok()) << started.error();
+    StepOutput o;
+    while (started.ok() && started.value().next(o)) {
+    }
+    return started.ok() ? started.value().result() : RunResult{};
+  }
   Program corner() const {
     auto p = load_program(std::string(RDS_SOURCE_DIR) + "/models/programs/puma_corner.json", *m);
     EXPECT_TRUE(p.ok()) << p.error();
@@ -107,12 +116,7 @@ TEST_F(RunnerTest, ARefusedMotionEndsTheRunWithItsCodeAndMotion) {
   Program p = corner();
   p.motions[2].target.X_WT->translation() = Vec3(3, 0, 0.3);  // 3 m away: beyond the Puma's reach
   auto s = session(DynamicsBackend::None, p);
-  auto started = ProgramRunner::start(*s, p, RunSetup{});
-  ASSERT_TRUE(started.ok());
-  StepOutput o;
-  while (started.value().next(o)) {
-  }
-  const RunResult& r = started.value().result();
+  const RunResult r = run_out(*s, p);
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.status, RrsStatus::MotionRefused);
   ASSERT_FALSE(r.messages.empty());
@@ -126,12 +130,7 @@ TEST_F(RunnerTest, ASimulationFailureKeepsItsCause) {
   // error, and the session reports SimulationFailed.
   const Program p = corner();
   auto s = session(DynamicsBackend::Ode, p, 1e-4);
-  auto started = ProgramRunner::start(*s, p, RunSetup{});
-  ASSERT_TRUE(started.ok());
-  StepOutput o;
-  while (started.value().next(o)) {
-  }
-  const RunResult& r = started.value().result();
+  const RunResult r = run_out(*s, p);
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.status, RrsStatus::SimulationFailed);
   ASSERT_FALSE(r.messages.empty());
