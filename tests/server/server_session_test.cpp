@@ -103,6 +103,7 @@ struct Reference {
   Program program;
   std::vector<StepOutput> steps;
   RunResult result;
+  double real_time_factor = 0;  // simulated s per wall s of the local run (a sanitizer build is slower)
 };
 
 Reference reference(DynamicsBackend dynamics) {
@@ -115,8 +116,11 @@ Reference reference(DynamicsBackend dynamics) {
   auto s = Session::initialize(r.model, o);
   auto run = ProgramRunner::start(*s.value(), r.program, RunSetup{});
   StepOutput out;
+  const auto t0 = std::chrono::steady_clock::now();
   while (run.value().next(out)) r.steps.push_back(out);
   r.result = run.value().result();
+  r.real_time_factor =
+      r.result.simulated_s / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
 
@@ -215,7 +219,8 @@ TEST_F(ServerTest, StreamingAsFastAsPossibleGivesEveryStepOfTheLocalRun) {
 
 TEST_F(ServerTest, StreamingPacedTakesTheProgramsTimeWithNoLateStep) {
   const Reference ref = reference(DynamicsBackend::Ode);
-  stream(*this, *client_, server_->id(), 4, ref);
+  // 4× real time, or slower where this build is (a sanitizer build): the server keeps 4× headroom per step.
+  stream(*this, *client_, server_->id(), std::min(4.0, ref.real_time_factor / 4), ref);
 }
 
 }  // namespace
