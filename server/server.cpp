@@ -159,9 +159,17 @@ bool Server::reader_matched(const dds::Guid& client) {
 
 void Server::send(const wire::Reply& reply) {
   // A reply written before this writer has matched the client's reader would be lost (dds.md §2.3): wait a
-  // little for the match, as a new client's first request can arrive before it.
-  for (int k = 0; k < 20 && !reader_matched(reply.client); ++k)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  // little for the match, as a new client's first request can arrive before it — once: a client whose reader
+  // never matches (a broken or hostile one) must not cost 100 ms per request.
+  if (!reader_matched(reply.client)) {
+    bool wait = false;
+    {
+      std::lock_guard lock(matched_mutex_);
+      wait = unmatched_.insert(reply.client).second;
+    }
+    for (int k = 0; wait && k < 20 && !reader_matched(reply.client); ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
   wire::EncodedReply e;
   wire::encode(reply, e);
   if (const dds_return_t rc = dds_write(reply_writer_.get(), &e.sample); rc < 0)

@@ -65,7 +65,8 @@ class Server {
   uint64_t next_session_ = 1;
   std::map<dds::Guid, Clock::time_point> last_seen_;  // dispatcher thread only
   std::mutex matched_mutex_;
-  std::set<dds::Guid> matched_;  // clients whose reply reader the reply writer has matched
+  std::set<dds::Guid> matched_;    // clients whose reply reader the reply writer has matched
+  std::set<dds::Guid> unmatched_;  // clients a reply has already waited for (the wait is once per client)
   std::mutex models_mutex_;
   std::map<std::string, RobotModelPtr> models_;
   std::atomic<uint64_t> missed_total_{0};

@@ -292,6 +292,7 @@ bool Server::reclaim(const dds::Guid& client, bool idle) {
   if (!streaming) {
     std::lock_guard lock(matched_mutex_);
     matched_.erase(client);
+    unmatched_.erase(client);
   }
   for (const auto& h : owned) {
     close_session(h, why);

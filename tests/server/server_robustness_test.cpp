@@ -2,6 +2,7 @@
 // requests, clients that die or go silent, a server stopped or killed under its clients.
 #include <gtest/gtest.h>
 
+#include "idl/endpoints.hpp"
 #include "tests/server/server_fixture.hpp"
 
 namespace rds {
@@ -87,6 +88,50 @@ TEST_F(ServerTest, UnknownSessionsModelsAndServicesAreRefusedWithTheirCode) {
   EXPECT_EQ(n.status, RrsStatus::InvalidArgument);
   EXPECT_EQ(n.code, 209);
   EXPECT_EQ(s->set_initial_position(home()).status, RrsStatus::Ok);  // and the session goes on
+}
+
+// A peer that sends requests but never reads replies (a broken or hostile client, written with the bare
+// Cyclone API): the server answers into the void without stalling anyone else.
+TEST_F(ServerTest, ARequesterWithoutAReplyReaderDoesNotStallTheOthers) {
+  auto [r, s] = client_->open(server_->id(), model("puma560", DynamicsBackend::None));
+  ASSERT_TRUE(s);
+  ASSERT_EQ(s->set_initial_position(home()).status, RrsStatus::Ok);
+  dds::Entity pp(dds_create_participant(domain_.domain(), nullptr, nullptr));
+  ASSERT_TRUE(pp);
+  auto topics = wire::make_topics(pp.get());
+  ASSERT_TRUE(topics.ok());
+  dds::Entity writer(
+      dds_create_writer(pp.get(), topics.value().request.get(), wire::request_qos().get(), nullptr));
+  ASSERT_TRUE(writer);
+  const auto t_match = Clock::now();
+  dds_publication_matched_status_t m{};
+  while ((dds_get_publication_matched_status(writer.get(), &m), m.current_count == 0) && since(t_match) < 10)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const auto t0 = Clock::now();
+  for (int k = 0; k < 200; ++k) {
+    Call c;
+    c.client = {0x1234, static_cast<uint64_t>(k % 4)};  // four fake clients
+    c.seq = k;
+    c.server_id = server_->id();
+    c.session = 424242;
+    c.service = rds_wire_GET_NEXT_STEP;
+    wire::EncodedCall e;
+    wire::encode(c, e);
+    ASSERT_EQ(dds_write(writer.get(), &e.sample), 0);
+  }
+  // Meanwhile a real client's calls go through at their usual speed.
+  double worst = 0;
+  for (int k = 0; k < 50; ++k) {
+    const auto t = Clock::now();
+    ASSERT_GE(static_cast<int>(s->get_next_step().status), 0);
+    worst = std::max(worst, since(t));
+  }
+  EXPECT_LT(worst, 0.5) << "a call waited behind the unanswerable requests";
+  // ... and the server is done with them: it stops at once (waiting 100 ms for each of the 200 replies would
+  // keep its dispatcher busy for 20 s).
+  EXPECT_EQ(server_->stop(), 0);
+  EXPECT_LT(server_->last_stop_s(), 1.0);
+  EXPECT_LT(since(t0), 3.0);
 }
 
 class FullServerTest : public ServerTest {
