@@ -210,6 +210,17 @@ TEST_F(ServerTest, TheCliSimulatesOnTheServerWithTheLocalRunsOutput) {
             0);
   EXPECT_NE(slurp(dir + "s.txt").find("rds-test"), std::string::npos) << slurp(dir + "s.txt");
   EXPECT_NE(slurp(dir + "s.txt").find("kr16,planar2,puma560"), std::string::npos) << slurp(dir + "s.txt");
+  // rds sessions: a session of this client, with its robot and mode.
+  auto [opened, session] = client_->open(server_->id(), model("kr16", DynamicsBackend::None));
+  ASSERT_TRUE(session);
+  ASSERT_EQ(std::system((std::string(RDS_CLI) + " sessions --server " + server_->id() + " --domain " +
+                         std::to_string(domain_.domain()) + " > " + dir + "l.txt")
+                            .c_str()),
+            0);
+  const std::string table = slurp(dir + "l.txt");
+  EXPECT_NE(table.find(" kr16 "), std::string::npos) << table;
+  EXPECT_NE(table.find("on demand"), std::string::npos) << table;
+  EXPECT_NE(table.find(client_->id().hex().substr(0, 12)), std::string::npos) << table;
 }
 
 TEST_F(ServerTest, StreamingAsFastAsPossibleGivesEveryStepOfTheLocalRun) {
