@@ -44,9 +44,9 @@ rds_test(rds_server_parts_tests SOURCES server/server_parts_test.cpp LIBS rds_se
 
 # The install tree: find_package(rds) from a fresh prefix builds and runs client_cpp/examples/olp_loop.
 if(RDS_SANITIZE)
-  set(rds_example_link_flags "-fsanitize=address,undefined")
+  set(rds_example_flags "-fsanitize=address,undefined")
 endif()
 add_test(NAME Install.PackageBuildsAndRunsTheOlpLoop
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
-                 "${rds_example_link_flags}")
+                 "${rds_example_flags}")
 set_tests_properties(Install.PackageBuildsAndRunsTheOlpLoop PROPERTIES TIMEOUT 300)

@@ -2,9 +2,10 @@
 # The installed package as a user meets it: `cmake --install` of this build into a fresh prefix, the example
 # client_cpp/examples/olp_loop.cpp configured with find_package(rds) and built against it, then run against the
 # installed rds-server on a private DDS domain (loopback only); the server is stopped by its pid.
-# Usage: install_test.sh BUILD_DIR SOURCE_DIR [EXTRA_LINK_FLAGS]
+# Usage: install_test.sh BUILD_DIR SOURCE_DIR [FLAGS]   (FLAGS: the build's sanitizer flags, for compiling and
+# linking the example the same way: Eigen's allocation differs under AddressSanitizer)
 set -euo pipefail
-build=$1 source=$2 link_flags=${3:-}
+build=$1 source=$2 flags=${3:-}
 prefix=$(mktemp -d /tmp/rds-install-test.XXXXXX)
 server=""
 cleanup() {
@@ -15,7 +16,7 @@ trap cleanup EXIT
 cmake --install "$build" --prefix "$prefix" >/dev/null
 test -x "$prefix/bin/rds-server" && test -x "$prefix/bin/rds" && test -f "$prefix/lib/cmake/rds/rdsConfig.cmake"
 cmake -S "$source/client_cpp/examples" -B "$prefix/examples" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" \
-  -DCMAKE_EXE_LINKER_FLAGS="$link_flags" >/dev/null
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" >/dev/null
 cmake --build "$prefix/examples" >/dev/null
 # Domain 231: outside the range the C++ fixtures claim ([100, 230)), used by this test only.
 export CYCLONEDDS_URI='<General><Interfaces><NetworkInterface name="lo"/></Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>60</MaxAutoParticipantIndex></Discovery>'
