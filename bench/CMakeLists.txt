@@ -19,3 +19,11 @@ endforeach()
 add_executable(ode_accuracy ode_accuracy.cpp)
 target_link_libraries(ode_accuracy PRIVATE rds_dynamics)
 target_compile_definitions(ode_accuracy PRIVATE RDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# rds-server over DDS (bench_server.cpp): GET_NEXT_STEP round trip beside Cyclone's ddsperf, hosting capacity
+# in real time, setup cost. It runs rds-server and /usr/bin/ddsperf (cyclonedds-tools) as child processes.
+add_executable(bench_server bench_server.cpp)
+target_link_libraries(bench_server PRIVATE rds_client rds_session benchmark::benchmark)
+target_compile_definitions(bench_server PRIVATE RDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               RDS_SERVER="$<TARGET_FILE:rds-server>")
+add_dependencies(bench_server rds-server)
