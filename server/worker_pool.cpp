@@ -30,11 +30,13 @@ void WorkerPool::post(const std::shared_ptr<Strand>& strand, std::function<void(
 
 void WorkerPool::post_at(Clock::time_point due, const std::shared_ptr<Strand>& strand,
                          std::function<void()> task) {
+  bool earliest;
   {
     std::lock_guard lock(mutex_);
+    earliest = timed_.empty() || due < timed_.top().due;
     timed_.push({due, timed_order_++, strand, std::move(task)});
   }
-  timer_cv_.notify_one();
+  if (earliest) timer_cv_.notify_one();  // else the timer thread is already waiting for an earlier one
 }
 
 void WorkerPool::work() {
@@ -82,10 +84,14 @@ void WorkerPool::time() {
       timer_cv_.wait_until(lock, due);
       continue;
     }
-    Timed t = timed_.top();
-    timed_.pop();
+    // Everything due now, in one go (many paced sessions fall due together).
+    std::vector<Timed> due_now;
+    while (!timed_.empty() && timed_.top().due <= Clock::now()) {
+      due_now.push_back(timed_.top());
+      timed_.pop();
+    }
     lock.unlock();
-    post(t.strand, std::move(t.task));
+    for (Timed& t : due_now) post(t.strand, std::move(t.task));
     lock.lock();
   }
 }
