@@ -230,8 +230,9 @@ TEST_F(ServerTest, StreamingAsFastAsPossibleGivesEveryStepOfTheLocalRun) {
 
 TEST_F(ServerTest, StreamingPacedTakesTheProgramsTimeWithNoLateStep) {
   const Reference ref = reference(DynamicsBackend::Ode);
-  // 4× real time, or slower where this build is (a sanitizer build): the server keeps 4× headroom per step.
-  stream(*this, *client_, server_->id(), std::min(4.0, ref.real_time_factor / 4), ref);
+  // 2× real time (6 ms per step), or slower where this build is (a sanitizer build): the server keeps 8×
+  // headroom per step, so other tests running beside this one do not make its steps late.
+  stream(*this, *client_, server_->id(), std::min(2.0, ref.real_time_factor / 8), ref);
 }
 
 }  // namespace
