@@ -75,11 +75,14 @@ void Server::run() {
   spdlog::info("rds-server {} serving on domain {}: {} sessions at most, {} worker threads, models from {}",
                config_.server_id, config_.domain_id, config_.capacity, config_.threads, config_.models_dir);
   last_periodic_ = last_load_log_ = Clock::now();
+  // At most 16 batches of 64 before the periodic work gets its turn: a flood of requests cannot starve the
+  // announcement and the reclaim (nor keep a shutdown waiting).
   auto take_requests = [this] {
-    while (dds::take_each<rds_wire_Request>(
-               request_cond_.get(),
-               [this](const rds_wire_Request& r, const dds_sample_info_t& info) { dispatch(r, info); }) > 0) {
-    }
+    for (int batch = 0; batch < 16; ++batch)
+      if (dds::take_each<rds_wire_Request>(
+              request_cond_.get(),
+              [this](const rds_wire_Request& r, const dds_sample_info_t& info) { dispatch(r, info); }) <= 0)
+        break;
   };
   while (!stopping_) {
     dds_attach_t triggered[2];
