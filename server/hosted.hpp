@@ -27,6 +27,7 @@ struct Hosted {
   std::unique_ptr<Session> session;
   std::string broken;  // why a call threw: the session takes no more calls
   std::optional<ProgramRunner> runner;
+  StepOutput out;         // streaming: the step, kept to reuse its storage
   double pace = 0;        // streaming: IPO cycles per ipo_cycle of wall time (0: as fast as possible)
   Clock::time_point due;  // streaming, paced: when the next step is due
   uint64_t state_seq = 0;

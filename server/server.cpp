@@ -191,6 +191,12 @@ void Server::publish(Hosted& h, const StepOutput& out, int32_t stream_status, do
   dds_write(state_writer_.get(), &s);
 }
 
+void Server::note_start_delay(Clock::duration delay) {
+  const int64_t ns = std::chrono::duration_cast<std::chrono::nanoseconds>(delay).count();
+  for (int64_t worst = worst_start_delay_ns_; ns > worst;)
+    if (worst_start_delay_ns_.compare_exchange_weak(worst, ns)) break;
+}
+
 std::vector<std::string> Server::model_names() const {
   std::vector<std::string> names;
   std::error_code ec;
@@ -257,8 +263,11 @@ void Server::periodic() {
       open = sessions_.size();
       for (auto& [id, h] : sessions_) streaming += h->mode == static_cast<int>(Mode::Streaming);
     }
-    spdlog::info("load: {} sessions ({} streaming) of {}, workers {:.0f} % busy, {} paced steps late in all",
-                 open, streaming, config_.capacity, 100 * load_, missed_total_.load());
+    spdlog::info(
+        "load: {} sessions ({} streaming) of {}, workers {:.0f} % busy, {} paced steps late in all, the "
+        "latest paced step since the last line started {:.2f} ms after it was due",
+        open, streaming, config_.capacity, 100 * load_, missed_total_.load(),
+        1e-6 * static_cast<double>(worst_start_delay_ns_.exchange(0)));
   }
   last_periodic_ = now;
 }

@@ -43,6 +43,8 @@ class Server {
   void stream_step(const std::shared_ptr<Hosted>& h);
   void publish(Hosted& h, const StepOutput& out, int32_t stream_status = 0, double cycle_time = 0,
                const std::string& stopped = {});
+  // A paced step started this long after it was due (the worst of a load-log period is logged).
+  void note_start_delay(Clock::duration delay);
   void close_session(const std::shared_ptr<Hosted>& h, const char* why);
   // Closes the client's sessions; idle: not those it is streaming (returns whether there are such).
   bool reclaim(const dds::Guid& client, bool idle);
@@ -70,6 +72,7 @@ class Server {
   std::mutex models_mutex_;
   std::map<std::string, RobotModelPtr> models_;
   std::atomic<uint64_t> missed_total_{0};
+  std::atomic<int64_t> worst_start_delay_ns_{0};  // since the last load line
   double load_ = 0;
   Clock::time_point started_ = Clock::now(), last_periodic_, last_load_log_;
 };

@@ -214,16 +214,18 @@ void Server::start_stream(const std::shared_ptr<Hosted>& h, const wire::Call& ca
   }
   h->runner.emplace(std::move(started).value());
   h->pace = pace;
-  h->due = Clock::now();
   h->mode = static_cast<int>(Mode::Streaming);
   spdlog::info("session {} streams {} motions ({})", h->id, call.program.motions.size(),
                pace == 0 ? std::string("as fast as possible") : "pace " + std::to_string(pace));
-  pool_->post(h->strand, [this, h] { stream_step(h); });
+  if (pace == 0) return pool_->post(h->strand, [this, h] { stream_step(h); });
+  h->due = on_pace_grid(Clock::now());
+  pool_->post_at(h->due, h->strand, [this, h] { stream_step(h); });
 }
 
 void Server::stream_step(const std::shared_ptr<Hosted>& h) {
   if (stopping_ || h->closed || !h->runner) return;
-  StepOutput out;
+  if (h->pace > 0) note_start_delay(Clock::now() - h->due);
+  StepOutput& out = h->out;
   try {
     const bool more = h->runner->next(out);
     if (more) {
@@ -235,7 +237,7 @@ void Server::stream_step(const std::shared_ptr<Hosted>& h) {
       const int32_t status = r.ok ? 1 : !r.stopped.empty() ? -1000 : static_cast<int32_t>(r.status);
       h->mode = static_cast<int>(r.ok ? Mode::StreamDone : Mode::Failed);  // before a reader hears of the end
       h->runner.reset();
-      publish(*h, out, status, r.cycle_time_s, r.stopped);
+      publish(*h, StepOutput{}, status, r.cycle_time_s, r.stopped);  // the end: no step in it
       spdlog::info("session {} stream ended: {} after {:.3f} s simulated", h->id,
                    r.ok                ? std::string("every motion executed")
                    : r.stopped.empty() ? to_string(r.status)
@@ -248,7 +250,7 @@ void Server::stream_step(const std::shared_ptr<Hosted>& h) {
         std::string("streaming: the session failed inside the server (") + e.what() + "); TERMINATE it";
     h->mode = static_cast<int>(Mode::Failed);
     h->runner.reset();
-    publish(*h, out, static_cast<int32_t>(RrsStatus::InternalError), 0, h->broken);
+    publish(*h, StepOutput{}, static_cast<int32_t>(RrsStatus::InternalError), 0, h->broken);
     spdlog::error("session {}: {}", h->id, h->broken);
     return;
   }
@@ -260,7 +262,7 @@ void Server::stream_step(const std::shared_ptr<Hosted>& h) {
   if (now > h->due) {  // this step finished after the next was due: a missed cycle
     h->missed++;
     missed_total_++;
-    h->due = now;  // catch up from here rather than run a burst
+    h->due = on_pace_grid(now);  // go on from here rather than run a burst
   }
   pool_->post_at(h->due, h->strand, [this, h] { stream_step(h); });
 }

@@ -6,93 +6,116 @@ namespace rds::server {
 
 WorkerPool::WorkerPool(int threads) {
   for (int k = 0; k < std::max(1, threads); ++k) workers_.emplace_back([this] { work(); });
-  timer_ = std::thread([this] { time(); });
 }
 
 WorkerPool::~WorkerPool() {
   stop();
 }
 
+bool WorkerPool::enqueue(Strand& strand, std::function<void()> task) {
+  std::lock_guard lock(strand.mutex_);
+  strand.tasks_.push_back(std::move(task));
+  if (strand.queued_) return false;  // in line or running: the worker that runs it takes the new task too
+  return strand.queued_ = true;
+}
+
+std::condition_variable* WorkerPool::waker() {
+  if (idle_ > 0) return &ready_cv_;
+  if (timekeeper_) return &timer_cv_;  // every other worker is busy: the timekeeper takes it
+  return nullptr;                      // all busy: the first to finish takes it
+}
+
 void WorkerPool::post(const std::shared_ptr<Strand>& strand, std::function<void()> task) {
-  bool wake = false;
-  {
-    std::lock_guard lock(strand->mutex_);
-    strand->tasks_.push_back(std::move(task));
-    if (!strand->queued_) strand->queued_ = wake = true;
-  }
-  if (!wake) return;  // it is in line or running; the worker that runs it takes the new task too
+  if (!enqueue(*strand, std::move(task))) return;
+  std::condition_variable* wake;
   {
     std::lock_guard lock(mutex_);
     ready_.push_back(strand);
+    wake = waker();
   }
-  ready_cv_.notify_one();
+  if (wake) wake->notify_one();  // outside the lock: the woken worker does not run into it
 }
 
 void WorkerPool::post_at(Clock::time_point due, const std::shared_ptr<Strand>& strand,
                          std::function<void()> task) {
-  bool earliest;
+  std::condition_variable* wake = nullptr;
   {
     std::lock_guard lock(mutex_);
-    earliest = timed_.empty() || due < timed_.top().due;
+    const bool earliest = timed_.empty() || due < timed_.top().due;
     timed_.push({due, timed_order_++, strand, std::move(task)});
+    if (earliest && timekeeper_)
+      wake = &timer_cv_;  // to wait for this one instead
+    else if (earliest && idle_ > 0)
+      wake = &ready_cv_;  // no timekeeper (every worker was busy or idle untimed): one becomes it
   }
-  if (earliest) timer_cv_.notify_one();  // else the timer thread is already waiting for an earlier one
+  if (wake) wake->notify_one();
+}
+
+bool WorkerPool::release_due(std::unique_lock<std::mutex>& lock) {
+  const auto now = Clock::now();
+  if (timed_.empty() || timed_.top().due > now) return false;
+  std::vector<Timed> due;  // everything due now, in one go: paced streams fall due together
+  while (!timed_.empty() && timed_.top().due <= now) {
+    due.push_back(std::move(const_cast<Timed&>(timed_.top())));  // (moved out, then popped at once)
+    timed_.pop();
+  }
+  lock.unlock();
+  std::vector<std::shared_ptr<Strand>> ready;
+  for (Timed& t : due)
+    if (enqueue(*t.strand, std::move(t.task))) ready.push_back(std::move(t.strand));
+  lock.lock();
+  std::vector<std::condition_variable*> wake;
+  for (size_t k = 0; k < ready.size(); ++k) {
+    ready_.push_back(std::move(ready[k]));
+    if (k > 0) wake.push_back(waker());  // the first is this worker's own
+  }
+  lock.unlock();
+  for (std::condition_variable* cv : wake)
+    if (cv) cv->notify_one();
+  lock.lock();
+  return true;
 }
 
 void WorkerPool::work() {
-  for (;;) {
-    std::shared_ptr<Strand> strand;
-    {
-      std::unique_lock lock(mutex_);
-      ready_cv_.wait(lock, [&] { return !ready_.empty() || stopping_; });
-      if (ready_.empty()) return;  // stopping, and nothing left
-      strand = std::move(ready_.front());
-      ready_.pop_front();
-    }
-    std::function<void()> task;
-    {
-      std::lock_guard lock(strand->mutex_);
-      task = std::move(strand->tasks_.front());
-      strand->tasks_.pop_front();
-    }
-    const auto t0 = Clock::now();
-    task();  // (tasks catch their own exceptions: a session's failure is reported, never thrown here)
-    busy_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
-    bool again;
-    {
-      std::lock_guard lock(strand->mutex_);
-      again = !strand->tasks_.empty();
-      strand->queued_ = again;
-    }
-    if (again) {
-      std::lock_guard lock(mutex_);
-      ready_.push_back(std::move(strand));  // to the back of the line: fair among sessions
-      ready_cv_.notify_one();
-    }
-  }
-}
-
-void WorkerPool::time() {
   std::unique_lock lock(mutex_);
-  while (!stopping_) {
-    if (timed_.empty()) {
-      timer_cv_.wait(lock);
+  for (;;) {
+    if (release_due(lock)) continue;
+    if (!ready_.empty()) {
+      std::shared_ptr<Strand> strand = std::move(ready_.front());
+      ready_.pop_front();
+      // Timed tasks still waiting and a worker idle without a timer: it takes over the timekeeping.
+      const bool hand_over = !timekeeper_ && !timed_.empty() && idle_ > 0;
+      lock.unlock();
+      if (hand_over) ready_cv_.notify_one();
+      std::function<void()> task;
+      {
+        std::lock_guard strand_lock(strand->mutex_);
+        task = std::move(strand->tasks_.front());
+        strand->tasks_.pop_front();
+      }
+      const auto t0 = Clock::now();
+      task();  // (tasks catch their own exceptions: a session's failure is reported, never thrown here)
+      busy_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+      bool again;
+      {
+        std::lock_guard strand_lock(strand->mutex_);
+        again = !strand->tasks_.empty();
+        strand->queued_ = again;
+      }
+      lock.lock();
+      if (again) ready_.push_back(std::move(strand));  // to the back of the line: fair among sessions
       continue;
     }
-    const Clock::time_point due = timed_.top().due;
-    if (Clock::now() < due) {
-      timer_cv_.wait_until(lock, due);
-      continue;
+    if (stopping_) return;  // nothing left in line
+    if (!timekeeper_ && !timed_.empty()) {
+      timekeeper_ = true;
+      timer_cv_.wait_until(lock, timed_.top().due);
+      timekeeper_ = false;
+    } else {
+      ++idle_;
+      ready_cv_.wait(lock);
+      --idle_;
     }
-    // Everything due now, in one go (many paced sessions fall due together).
-    std::vector<Timed> due_now;
-    while (!timed_.empty() && timed_.top().due <= Clock::now()) {
-      due_now.push_back(timed_.top());
-      timed_.pop();
-    }
-    lock.unlock();
-    for (Timed& t : due_now) post(t.strand, std::move(t.task));
-    lock.lock();
   }
 }
 
@@ -108,7 +131,6 @@ void WorkerPool::stop() {
   for (std::thread& t : workers_)
     if (t.joinable()) t.join();
   workers_.clear();
-  if (timer_.joinable()) timer_.join();
 }
 
 double WorkerPool::take_load() {

@@ -50,8 +50,8 @@ Reply failed(RrsStatus status, std::string text) {
 
 struct Client::Impl {
   ClientOptions options;
-  dds::Entity participant, reply_topic, request_writer, reply_reader, reply_cond, announce_reader,
-      announce_cond, waitset, stop_guard;
+  dds::Entity participant, reply_topic, request_writer, reply_reader, announce_reader, announce_cond, waitset,
+      stop_guard;
   wire::Topics topics;
   dds::Guid id;
   std::thread receiver;
@@ -68,6 +68,7 @@ struct Client::Impl {
   bool stopping = false;
 
   std::string open();
+  void take_replies(dds_entity_t reader);
   void receive();
   void server_gone(const std::string& server, bool lost_liveliness);
 };
@@ -90,10 +91,17 @@ std::string Client::Impl::open() {
     return bad;
   dds_set_topic_filter_and_arg(reply_topic.get(), own_reply, &id);
   const dds_entity_t p = participant.get();
+  // Replies are taken in a data-available listener, on Cyclone's receive thread: it only hands each reply to
+  // the promise its caller waits on, so a call's reply wakes the caller directly (no thread in between —
+  // one wake-up less per call). Announcements, which may need more work, go through the receiver thread.
+  std::unique_ptr<dds_listener_t, decltype(&dds_delete_listener)> replies_listener(dds_create_listener(this),
+                                                                                   &dds_delete_listener);
+  dds_lset_data_available(replies_listener.get(),
+                          [](dds_entity_t r, void* impl) { static_cast<Impl*>(impl)->take_replies(r); });
   for (const auto& [h, what, into] :
        {std::tuple{dds_create_writer(p, topics.request.get(), wire::request_qos().get(), nullptr),
                    "creating the request writer", &request_writer},
-        std::tuple{dds_create_reader(p, reply_topic.get(), wire::reply_qos().get(), nullptr),
+        std::tuple{dds_create_reader(p, reply_topic.get(), wire::reply_qos().get(), replies_listener.get()),
                    "creating the reply reader", &reply_reader},
         std::tuple{dds_create_reader(p, topics.announce.get(), wire::announce_qos().get(), nullptr),
                    "creating the announcement reader", &announce_reader},
@@ -101,15 +109,11 @@ std::string Client::Impl::open() {
         std::tuple{dds_create_guardcondition(p), "creating the stop guard", &stop_guard}}) {
     if (bad = dds::make_into(h, what, *into); !bad.empty()) return bad;
   }
-  if (bad = dds::make_into(dds_create_readcondition(reply_reader.get(), DDS_ANY_STATE),
-                           "creating a read condition", reply_cond);
-      !bad.empty())
-    return bad;
   if (bad = dds::make_into(dds_create_readcondition(announce_reader.get(), DDS_ANY_STATE),
                            "creating a read condition", announce_cond);
       !bad.empty())
     return bad;
-  for (const dds::Entity* e : {&reply_cond, &announce_cond, &stop_guard})
+  for (const dds::Entity* e : {&announce_cond, &stop_guard})
     if (const dds_return_t rc = dds_waitset_attach(waitset.get(), e->get(), e->get()); rc < 0)
       return dds::failure("attaching to the waitset", rc);
   receiver = std::thread([this] { receive(); });
@@ -138,26 +142,29 @@ void Client::Impl::server_gone(const std::string& server, bool lost_liveliness) 
                                 : failed(RrsStatus::ShuttingDown, "server " + server + " shut down"));
 }
 
+void Client::Impl::take_replies(dds_entity_t reader) {
+  while (dds::take_each<rds_wire_Reply>(reader, [this](const rds_wire_Reply& w, const dds_sample_info_t& i) {
+           if (!i.valid_data) return;
+           Reply r = wire::decode(w);
+           std::unique_lock lock(mutex);
+           auto it = pending.find(r.seq);
+           if (it == pending.end()) return;  // timed out meanwhile
+           std::promise<Reply> p = std::move(it->second.promise);
+           pending.erase(it);
+           lock.unlock();
+           p.set_value(std::move(r));
+         }) > 0) {
+  }
+}
+
 void Client::Impl::receive() {
   for (;;) {
-    dds_attach_t triggered[3];
-    dds_waitset_wait(waitset.get(), triggered, 3, DDS_MSECS(200));
+    dds_attach_t triggered[2];
+    dds_waitset_wait(waitset.get(), triggered, 2, DDS_MSECS(200));
     {
       std::lock_guard lock(mutex);
       if (stopping) return;
     }
-    dds::take_each<rds_wire_Reply>(reply_cond.get(),
-                                   [this](const rds_wire_Reply& w, const dds_sample_info_t& i) {
-                                     if (!i.valid_data) return;
-                                     Reply r = wire::decode(w);
-                                     std::unique_lock lock(mutex);
-                                     auto it = pending.find(r.seq);
-                                     if (it == pending.end()) return;  // timed out meanwhile
-                                     std::promise<Reply> p = std::move(it->second.promise);
-                                     pending.erase(it);
-                                     lock.unlock();
-                                     p.set_value(std::move(r));
-                                   });
     std::vector<std::pair<std::string, bool>> gone;
     dds::take_each<rds_wire_Announcement>(
         announce_cond.get(), [&](const rds_wire_Announcement& a, const dds_sample_info_t& i) {
@@ -198,6 +205,7 @@ Client::~Client() {
   }
   dds_set_guardcondition(impl_->stop_guard.get(), true);
   if (impl_->receiver.joinable()) impl_->receiver.join();
+  impl_->reply_reader.reset();  // its listener done (Cyclone waits for a running one) before what it touches
   for (auto& [seq, p] : impl_->pending)
     p.promise.set_value(failed(RrsStatus::ServerLost, "the client closed"));
 }

@@ -56,6 +56,80 @@ TEST(WorkerPool, ATimedTaskRunsWhenDueNotBefore) {
   EXPECT_LT(ran - due, std::chrono::milliseconds(20));
 }
 
+// How late a task ran after `due` [ms].
+double late_ms(Clock::time_point ran, Clock::time_point due) {
+  return std::chrono::duration<double, std::milli>(ran - due).count();
+}
+
+TEST(WorkerPool, TimedTasksDueTogetherAllRunOnTimeOnEveryWorker) {
+  WorkerPool pool(2);
+  constexpr int kStrands = 40;
+  std::vector<std::shared_ptr<Strand>> strands;
+  std::vector<Clock::time_point> ran(kStrands);
+  std::atomic<int> done{0};
+  const auto due = on_pace_grid(Clock::now() + std::chrono::milliseconds(20));
+  for (int k = 0; k < kStrands; ++k) {
+    strands.push_back(std::make_shared<Strand>());
+    pool.post_at(due, strands[k], [&, k] {
+      ran[k] = Clock::now();
+      done++;
+    });
+  }
+  while (done < kStrands) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  for (int k = 0; k < kStrands; ++k) {
+    EXPECT_GE(ran[k], due) << k;
+    EXPECT_LT(late_ms(ran[k], due), 15) << k;
+  }
+}
+
+// The worker that keeps the time takes a due task that runs long: the idle worker must take over the
+// timekeeping, so the next timed task runs when due, not when the long one ends.
+TEST(WorkerPool, TheIdleWorkerTakesOverTheTimekeepingWhenTheTimekeeperRunsALongTask) {
+  WorkerPool pool(2);
+  auto long_strand = std::make_shared<Strand>(), timed_strand = std::make_shared<Strand>();
+  std::atomic<bool> done{false};
+  Clock::time_point ran;
+  const auto t0 = Clock::now();
+  pool.post_at(t0 + std::chrono::milliseconds(5), long_strand,
+               [] { std::this_thread::sleep_for(std::chrono::milliseconds(150)); });
+  const auto due = t0 + std::chrono::milliseconds(40);
+  pool.post_at(due, timed_strand, [&] {
+    ran = Clock::now();
+    done = true;
+  });
+  while (!done) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_GE(ran, due);
+  EXPECT_LT(late_ms(ran, due), 60);  // (the long task ends 115 ms after `due`)
+}
+
+// Every worker busy: a task that falls due runs as soon as the first worker is free.
+TEST(WorkerPool, ATaskDueWhileEveryWorkerIsBusyRunsWhenTheFirstIsFree) {
+  WorkerPool pool(2);
+  auto a = std::make_shared<Strand>(), b = std::make_shared<Strand>(), c = std::make_shared<Strand>();
+  std::atomic<bool> done{false};
+  Clock::time_point ran;
+  const auto t0 = Clock::now();
+  pool.post_at(t0 + std::chrono::milliseconds(20), c, [&] {
+    ran = Clock::now();
+    done = true;
+  });
+  for (const auto& s : {a, b})
+    pool.post(s, [] { std::this_thread::sleep_for(std::chrono::milliseconds(60)); });
+  while (!done) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_GE(late_ms(ran, t0), 55);  // not before a worker was free
+  EXPECT_LT(late_ms(ran, t0), 110);
+}
+
+TEST(WorkerPool, ThePaceGridIsTheFirstMillisecondAtOrAfter) {
+  const auto t = Clock::now();
+  const auto g = on_pace_grid(t);
+  EXPECT_GE(g, t);
+  EXPECT_LT(g - t, kPaceGrid);
+  EXPECT_EQ(g.time_since_epoch() % kPaceGrid, Clock::duration::zero());
+  EXPECT_EQ(on_pace_grid(g), g);
+  EXPECT_EQ(on_pace_grid(g + Clock::duration(1)), g + kPaceGrid);
+}
+
 std::string write(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + name;
   std::ofstream(path) << text;
