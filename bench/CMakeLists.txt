@@ -22,7 +22,7 @@ target_compile_definitions(ode_accuracy PRIVATE RDS_SOURCE_DIR="${PROJECT_SOURCE
 
 # rds-server over DDS (bench_server.cpp): GET_NEXT_STEP round trip beside Cyclone's ddsperf, hosting capacity
 # in real time, setup cost. It runs rds-server and /usr/bin/ddsperf (cyclonedds-tools) as child processes.
-add_executable(bench_server bench_server.cpp)
+add_executable(bench_server bench_server.cpp bench_hosting.cpp server_rig.cpp)
 target_link_libraries(bench_server PRIVATE rds_client rds_session benchmark::benchmark)
 target_compile_definitions(bench_server PRIVATE RDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                RDS_SERVER="$<TARGET_FILE:rds-server>")

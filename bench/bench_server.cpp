@@ -30,7 +30,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "client_cpp/client/client.hpp"
+#include "bench/server_rig.hpp"
 #include "sim/model/load_model.hpp"
 #include "sim/rcs/program_json.hpp"
 #include "sim/session/program_runner.hpp"
@@ -42,133 +42,6 @@
 
 namespace rds::bench {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-const char* const kServerId = "bench";
-constexpr double kSettleS = 2;  // after the last START_STREAM, before the window opens: the ramp's misses
-                                // are counted apart
-// Loopback only, many participants per domain, a 2 s lease (as tests/server/server_fixture.hpp).
-const char* const kLoopbackConfig =
-    "<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces><AllowMulticast>false</AllowMulticast>"
-    "</General><Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>60"
-    "</MaxAutoParticipantIndex><LeaseDuration>2s</LeaseDuration></Discovery>"
-    "<Tracing><Verbosity>warning</Verbosity><OutputFile>stderr</OutputFile></Tracing>";
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-struct Durations {
-  double hosting_s = 60, rtt_s = 10, ddsperf_s = 10;
-} durations;
-
-// fork + exec with everything built before the fork (this process has DDS threads: the child may only exec);
-// `out_fd` ≥ 0 becomes the child's stdout.
-pid_t spawn(std::vector<std::string> args, int out_fd = -1) {
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (out_fd >= 0) dup2(out_fd, STDOUT_FILENO);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-// SIGTERM, then SIGKILL after `grace_s`: the exit status (-1: killed).
-int stop_child(pid_t pid, double grace_s = 5) {
-  if (pid <= 0) return -1;
-  kill(pid, SIGTERM);
-  for (const auto t0 = Clock::now(); seconds_since(t0) < grace_s;) {
-    int st = 0;
-    if (waitpid(pid, &st, WNOHANG) == pid) return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, nullptr, 0);
-  return -1;
-}
-
-// CPU time of a process [s]: utime + stime, fields 14 and 15 of /proc/<pid>/stat (in clock ticks).
-double cpu_seconds(pid_t pid) {
-  std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
-  const std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  const size_t close = all.rfind(')');  // the command name may hold spaces
-  double utime = 0, stime = 0;
-  if (close == std::string::npos ||
-      std::sscanf(all.c_str() + close + 1, " %*c %*d %*d %*d %*d %*d %*u %*u %*u %*u %*u %lf %lf", &utime,
-                  &stime) != 2)
-    return NAN;
-  return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
-}
-
-// The distribution of single timings [µs]: percentiles as counters <prefix>p50_us, p99_us, p999_us, max_us.
-void record_percentiles(benchmark::State& state, std::vector<double> us, const std::string& prefix = "") {
-  if (us.empty()) return;
-  std::sort(us.begin(), us.end());
-  auto at = [&](double f) { return us[static_cast<size_t>(f * static_cast<double>(us.size() - 1))]; };
-  state.counters[prefix + "p50_us"] = at(0.5);
-  state.counters[prefix + "p99_us"] = at(0.99);
-  if (prefix.empty()) {
-    state.counters["p999_us"] = at(0.999);
-    state.counters["max_us"] = us.back();
-    state.counters["samples"] = static_cast<double>(us.size());
-  }
-}
-
-// Everything the benchmarks share: the domain, the model and program, the server and one client.
-struct Rig {
-  int domain = -1, lock_fd = -1;
-  RobotModelPtr model;
-  Program program;  // puma_corner.json, once
-  pid_t server = -1;
-  std::unique_ptr<client::Client> client;
-  std::string failure;  // why the server could not be reached ("": fine)
-};
-Rig rig;
-
-// A domain no test or other benchmark process holds (the lock files of tests/server/server_fixture.hpp),
-// trying 200 first.
-bool claim_domain() {
-  for (int attempt = 0; attempt < 130; ++attempt) {
-    const int d = 100 + (100 + attempt) % 130;
-    const std::string path = "/tmp/rds-test-domain-" + std::to_string(d) + ".lock";
-    const int fd = open(path.c_str(), O_CREAT | O_RDWR, 0600);
-    if (fd >= 0 && lockf(fd, F_TLOCK, 0) == 0) {
-      rig.domain = d, rig.lock_fd = fd;
-      return true;
-    }
-    if (fd >= 0) close(fd);
-  }
-  return false;
-}
-
-// The server on first use: --capacity 5000 for the kinematic-only sweep, one worker per core.
-bool server_up(benchmark::State& state) {
-  if (!rig.client && rig.failure.empty()) {
-    rig.server = spawn({RDS_SERVER, "--domain", std::to_string(rig.domain), "--server-id", kServerId,
-                        "--models", std::string(RDS_SOURCE_DIR) + "/models", "--log-level", "warn",
-                        "--load-log", "0", "--capacity", "5000"});
-    auto c = client::Client::connect({rig.domain, 60.0});
-    if (!c.ok())
-      rig.failure = c.error();
-    else if (!c.value()->wait_for_server(kServerId, 30))
-      rig.failure = "rds-server was not discovered within 30 s";
-    else
-      rig.client = std::move(c).value();
-  }
-  if (!rig.failure.empty()) state.SkipWithError(rig.failure.c_str());
-  return rig.client != nullptr;
-}
-
-SessionOptions session_options(DynamicsBackend dynamics, double substep_max) {
-  SessionOptions o;
-  o.dynamics = dynamics;
-  o.substep_max = substep_max;
-  return o;
-}
 
 // --- GET_NEXT_STEP: over DDS and in process ---
 
@@ -342,126 +215,6 @@ void setup_benchmark(benchmark::State& state, DynamicsBackend dynamics) {
   record_percentiles(state, first, "first_step_");
 }
 
-// --- Hosting: sessions streaming in real time ---
-
-struct HostingCase {
-  const char* name;
-  DynamicsBackend dynamics;
-  double substep_max;
-};
-
-// One local session running the program (3 copies, as bench_session) unpaced: simulated s per wall s (the
-// median of 5 runs: the VM stalls for milliseconds now and then), and the simulated length of one copy [s].
-struct LocalRate {
-  double real_time_factor = 0, copy_s = 0;
-};
-LocalRate local_rate(const HostingCase& c) {
-  static std::map<std::string, LocalRate> cache;  // one measurement per case, with the server idle
-  if (auto it = cache.find(c.name); it != cache.end()) return it->second;
-  Program p = rig.program;
-  for (int k = 1; k < 3; ++k)
-    p.motions.insert(p.motions.end(), rig.program.motions.begin(), rig.program.motions.end());
-  SessionOptions o = session_options(c.dynamics, c.substep_max);
-  o.planner = rig.program.settings;
-  std::vector<double> rates;
-  double simulated = 0;
-  for (int run = 0; run < 5; ++run) {
-    auto opened = Session::initialize(rig.model, o);
-    if (!opened) return {};
-    const auto t0 = Clock::now();
-    auto started = ProgramRunner::start(*opened.value(), p, RunSetup{});
-    if (!started) return {};
-    ProgramRunner runner = std::move(started).value();
-    StepOutput out;
-    while (runner.next(out)) {
-    }
-    if (!runner.result().ok) return {};
-    simulated = runner.result().simulated_s;
-    rates.push_back(simulated / seconds_since(t0));
-  }
-  std::sort(rates.begin(), rates.end());
-  return cache[c.name] = {rates[rates.size() / 2], simulated / 3};
-}
-
-struct Tally {
-  uint64_t steps = 0, late = 0;
-  int sessions = 0, streaming = 0;
-  std::map<uint64_t, uint64_t> late_of;  // by session
-};
-bool tally(Tally& t, std::string& why) {
-  const client::Reply r = rig.client->list_sessions(kServerId, 60);
-  if (r.status != RrsStatus::Ok) return why = "LIST_SESSIONS: " + r.text, false;
-  t = {};
-  for (const auto& s : r.sessions) {
-    t.steps += s.steps, t.late += s.missed, ++t.sessions;
-    t.streaming += s.mode == 1;
-    t.late_of[s.session] = s.missed;
-  }
-  return true;
-}
-
-void hosting_benchmark(benchmark::State& state, HostingCase c) {
-  if (!server_up(state)) return;
-  const int n = static_cast<int>(state.range(0));
-  const LocalRate rate = local_rate(c);
-  if (rate.real_time_factor <= 0) return state.SkipWithError("the local program run failed");
-  // Each stream is the program repeated to outlast the ramp (START_STREAM one by one), the settling and the
-  // window; the window checks that every stream is still running at its end.
-  Program program = rig.program;
-  const double needed_s = durations.hosting_s + kSettleS + 10 + 0.005 * n;
-  for (int k = 1; k < static_cast<int>(std::ceil(needed_s / rate.copy_s)); ++k)
-    program.motions.insert(program.motions.end(), rig.program.motions.begin(), rig.program.motions.end());
-  client::Client::Open open;
-  open.model_name = "puma560";
-  open.options = session_options(c.dynamics, c.substep_max);
-  open.options.planner = rig.program.settings;
-  std::vector<std::unique_ptr<client::RemoteSession>> sessions;
-  for (int k = 0; k < n; ++k) {
-    auto [r, s] = rig.client->open(kServerId, open);
-    if (!s) return state.SkipWithError(("INITIALIZE: " + r.text).c_str());
-    sessions.push_back(std::move(s));
-  }
-  Tally before, after;
-  std::string why;
-  double window = 0, cpu = 0, ramp = 0;
-  for (auto _ : state) {
-    const auto t0 = Clock::now();
-    for (auto& s : sessions)
-      if (const client::Reply r = s->start_stream(program, RunSetup{}, 1.0); r.status != RrsStatus::Ok)
-        return state.SkipWithError(("START_STREAM: " + r.text).c_str());
-    ramp = seconds_since(t0);
-    std::this_thread::sleep_for(std::chrono::duration<double>(kSettleS));
-    if (!tally(before, why)) return state.SkipWithError(why.c_str());
-    const double cpu0 = cpu_seconds(rig.server);
-    const auto w0 = Clock::now();
-    std::this_thread::sleep_for(std::chrono::duration<double>(durations.hosting_s));
-    if (!tally(after, why)) return state.SkipWithError(why.c_str());
-    window = seconds_since(w0);
-    cpu = cpu_seconds(rig.server) - cpu0;
-    state.SetIterationTime(window);
-  }
-  const double cores = std::thread::hardware_concurrency();
-  state.counters["sessions"] = n;
-  state.counters["late"] = static_cast<double>(after.late - before.late);
-  state.counters["late_ramp"] = static_cast<double>(before.late);  // during START_STREAM and the settling
-  // Late steps spread over every session mean the whole server stalled; a few sessions, their own steps.
-  int sessions_late = 0;
-  for (const auto& [id, late] : after.late_of) sessions_late += late > before.late_of[id];
-  state.counters["sessions_late"] = sessions_late;
-  state.counters["steps"] = static_cast<double>(after.steps - before.steps);
-  state.counters["expected_steps"] = n * window / rig.program.settings.ipo_cycle;
-  state.counters["cpu_pct"] = 100 * cpu / window;  // of one core (2 cores: 200 %)
-  state.counters["cpu_pct_per_session"] = 100 * cpu / window / n;
-  state.counters["ramp_s"] = ramp;
-  state.counters["real_time_factor"] = rate.real_time_factor;
-  state.counters["predicted_sessions"] = cores * rate.real_time_factor;
-  if (const auto info = rig.client->pick_server(kServerId))
-    state.counters["server_late_total"] = info->missed;
-  if (after.streaming < n)
-    state.SkipWithError("a stream ended or failed inside the window (program too short?)");
-  for (auto& s : sessions) s->terminate();
-}
-
 // --- The summary after Google Benchmark's own lines ---
 
 class ServerReporter : public benchmark::ConsoleReporter {
@@ -527,15 +280,16 @@ class ServerReporter : public benchmark::ConsoleReporter {
     std::printf(
         "\n| hosting | sessions | late steps (window) | sessions with a late step | late (ramp) | steps / "
         "expected "
-        "| server CPU %% | predicted (cores × RTF) |\n|---|---|---|---|---|---|---|---|\n");
+        "| server CPU %% | predicted (cores × RTF) | N interleaved in one thread: cores × their RTF "
+        "|\n|---|---|---|---|---|---|---|---|---|\n");
     std::map<std::string, std::pair<int, double>> best;  // by case: most sessions without a late step
     for (const std::string& name : order_) {
       if (name.rfind("hosting/", 0) != 0) continue;
       auto& m = figures_[name];
       const std::string c = name.substr(8, name.find("/sessions") - 8);
-      std::printf("| %s | %.0f | %.0f | %.0f | %.0f | %.0f / %.0f | %.0f | %.0f |\n", c.c_str(),
+      std::printf("| %s | %.0f | %.0f | %.0f | %.0f | %.0f / %.0f | %.0f | %.0f | %.0f |\n", c.c_str(),
                   m["sessions"], m["late"], m["sessions_late"], m["late_ramp"], m["steps"],
-                  m["expected_steps"], m["cpu_pct"], m["predicted_sessions"]);
+                  m["expected_steps"], m["cpu_pct"], m["predicted_sessions"], m["predicted_interleaved"]);
       auto& b = best[c];
       b.second = m["predicted_sessions"];
       if (m["late"] == 0 && m["steps"] >= 0.99 * m["expected_steps"])
@@ -557,30 +311,6 @@ class ServerReporter : public benchmark::ConsoleReporter {
   std::map<std::string, std::map<std::string, double>> figures_;
   std::vector<std::string> order_;
 };
-
-// --name=SECONDS flags (removed from argv before Google Benchmark sees them), else the environment.
-void read_durations(int& argc, char** argv) {
-  auto env = [](const char* name, double& into) {
-    if (const char* v = std::getenv(name); v && *v) into = std::atof(v);
-  };
-  env("RDS_BENCH_HOSTING_S", durations.hosting_s);
-  env("RDS_BENCH_RTT_S", durations.rtt_s);
-  env("RDS_BENCH_DDSPERF_S", durations.ddsperf_s);
-  int kept = 1;
-  for (int k = 1; k < argc; ++k) {
-    double* into = nullptr;
-    const char* v = nullptr;
-    for (auto [flag, field] : {std::pair{"--hosting_s=", &durations.hosting_s},
-                               {"--rtt_s=", &durations.rtt_s},
-                               {"--ddsperf_s=", &durations.ddsperf_s}})
-      if (std::strncmp(argv[k], flag, std::strlen(flag)) == 0) into = field, v = argv[k] + std::strlen(flag);
-    if (into)
-      *into = std::atof(v);
-    else
-      argv[kept++] = argv[k];
-  }
-  argc = kept;
-}
 
 void register_benchmarks() {
   const double default_substep = SessionOptions{}.substep_max;
@@ -613,19 +343,7 @@ void register_benchmarks() {
         ->UseManualTime()
         ->Iterations(300)
         ->Unit(benchmark::kMillisecond);
-  // The sweeps reach towards cores × the real-time factor (bench_session: ODE 0.25 ms ≈ 30, 1 ms ≈ 105;
-  // kinematic-only ≈ 1000), from well below it: the first late steps come far earlier on this VM (see
-  // docs/PERFORMANCE.md). --benchmark_filter='hosting/ode_1ms/sessions:128/' runs one point.
-  const std::vector<std::pair<HostingCase, std::vector<int>>> sweeps = {
-      {{"ode_0.25ms", DynamicsBackend::Ode, default_substep}, {1, 4, 8, 16, 24, 32, 48}},
-      {{"ode_1ms", DynamicsBackend::Ode, 1e-3}, {1, 16, 32, 64, 96, 128, 192}},
-      {{"kinematic", DynamicsBackend::None, default_substep}, {1, 100, 250, 500, 1000, 1500}},
-  };
-  for (const auto& [c, counts] : sweeps) {
-    auto* b = benchmark::RegisterBenchmark((std::string("hosting/") + c.name).c_str(), hosting_benchmark, c);
-    for (const int n : counts) b->Arg(n);
-    b->ArgName("sessions")->UseManualTime()->Iterations(1)->Unit(benchmark::kSecond);
-  }
+  register_hosting_benchmarks();
 }
 
 }  // namespace

@@ -181,9 +181,15 @@ void Server::send(const wire::Reply& reply) {
 
 void Server::publish(Hosted& h, const StepOutput& out, int32_t stream_status, double cycle_time,
                      const std::string& stopped) {
+  ++h.state_seq;  // counted also when nobody listens: a viewer that comes later sees the steps it missed
+  // Nobody subscribed (volatile: no late joiner would get the sample either): no sample. Serialising one
+  // costs about as much as a kinematic-only step (docs/PERFORMANCE.md).
+  dds_publication_matched_status_t matched;
+  if (dds_get_publication_matched_status(state_writer_.get(), &matched) == 0 && matched.current_count == 0)
+    return;
   rds_wire_State s{};
   s.session = h.id;
-  s.step = ++h.state_seq;
+  s.step = h.state_seq;
   wire::to_wire(out, s.out);
   s.stream_status = stream_status;
   s.cycle_time_s = cycle_time;

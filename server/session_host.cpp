@@ -262,7 +262,9 @@ void Server::stream_step(const std::shared_ptr<Hosted>& h) {
   if (now > h->due) {  // this step finished after the next was due: a missed cycle
     h->missed++;
     missed_total_++;
-    h->due = on_pace_grid(now);  // go on from here rather than run a burst
+    // On at the next slot of the stream's own clock rather than in a burst, and not at `now`: the streams
+    // late in one stall would all come due together after it.
+    h->due += cycle * ((now - h->due) / cycle + 1);
   }
   pool_->post_at(h->due, h->strand, [this, h] { stream_step(h); });
 }
