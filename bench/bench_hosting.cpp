@@ -84,6 +84,26 @@ double interleaved_rate(const HostingCase& c, int n) {
   return simulated / wall;
 }
 
+// A thread of this process that sleeps 1 ms at a time through the window, as wakeup/1ms does alone: how late
+// its wake-ups come while the server works. A wake-up many ms late with the server far from full CPU is the
+// VM pausing (every thread of every process at once), which no server can hide from a 12 ms deadline.
+struct FreezeProbe {
+  double worst_ms = 0;
+  int over_5ms = 0;
+  void run(double seconds) {
+    const auto end =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+    for (auto next = Clock::now(); next < end;) {
+      next += std::chrono::milliseconds(1);
+      std::this_thread::sleep_until(next);
+      const double late = std::chrono::duration<double, std::milli>(Clock::now() - next).count();
+      worst_ms = std::max(worst_ms, late);
+      over_5ms += late > 5;
+      next = std::max(next, Clock::now());
+    }
+  }
+};
+
 struct Tally {
   uint64_t steps = 0, late = 0;
   int sessions = 0, streaming = 0;
@@ -127,6 +147,7 @@ void hosting_benchmark(benchmark::State& state, HostingCase c) {
   Tally before, after;
   std::string why;
   double window = 0, cpu = 0, ramp = 0;
+  FreezeProbe probe;
   for (auto _ : state) {
     const auto t0 = Clock::now();
     for (auto& s : sessions)
@@ -137,7 +158,7 @@ void hosting_benchmark(benchmark::State& state, HostingCase c) {
     if (!tally(before, why)) return state.SkipWithError(why.c_str());
     const double cpu0 = cpu_seconds(rig.server);
     const auto w0 = Clock::now();
-    std::this_thread::sleep_for(std::chrono::duration<double>(durations.hosting_s));
+    probe.run(durations.hosting_s);
     if (!tally(after, why)) return state.SkipWithError(why.c_str());
     window = seconds_since(w0);
     cpu = cpu_seconds(rig.server) - cpu0;
@@ -151,6 +172,8 @@ void hosting_benchmark(benchmark::State& state, HostingCase c) {
   int sessions_late = 0;
   for (const auto& [id, late] : after.late_of) sessions_late += late > before.late_of[id];
   state.counters["sessions_late"] = sessions_late;
+  state.counters["probe_worst_ms"] = probe.worst_ms;
+  state.counters["probe_over_5ms"] = probe.over_5ms;
   state.counters["steps"] = static_cast<double>(after.steps - before.steps);
   state.counters["expected_steps"] = n * window / rig.program.settings.ipo_cycle;
   state.counters["cpu_pct"] = 100 * cpu / window;  // of one core (2 cores: 200 %)

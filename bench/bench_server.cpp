@@ -280,16 +280,17 @@ class ServerReporter : public benchmark::ConsoleReporter {
     std::printf(
         "\n| hosting | sessions | late steps (window) | sessions with a late step | late (ramp) | steps / "
         "expected "
-        "| server CPU %% | predicted (cores × RTF) | N interleaved in one thread: cores × their RTF "
-        "|\n|---|---|---|---|---|---|---|---|---|\n");
+        "| server CPU %% | predicted (cores × RTF) | N interleaved in one thread: cores × their RTF | 1 ms "
+        "sleeps > 5 ms late (worst, ms) |\n|---|---|---|---|---|---|---|---|---|---|\n");
     std::map<std::string, std::pair<int, double>> best;  // by case: most sessions without a late step
     for (const std::string& name : order_) {
       if (name.rfind("hosting/", 0) != 0) continue;
       auto& m = figures_[name];
       const std::string c = name.substr(8, name.find("/sessions") - 8);
-      std::printf("| %s | %.0f | %.0f | %.0f | %.0f | %.0f / %.0f | %.0f | %.0f | %.0f |\n", c.c_str(),
-                  m["sessions"], m["late"], m["sessions_late"], m["late_ramp"], m["steps"],
-                  m["expected_steps"], m["cpu_pct"], m["predicted_sessions"], m["predicted_interleaved"]);
+      std::printf("| %s | %.0f | %.0f | %.0f | %.0f | %.0f / %.0f | %.0f | %.0f | %.0f | %.0f (%.1f) |\n",
+                  c.c_str(), m["sessions"], m["late"], m["sessions_late"], m["late_ramp"], m["steps"],
+                  m["expected_steps"], m["cpu_pct"], m["predicted_sessions"], m["predicted_interleaved"],
+                  m["probe_over_5ms"], m["probe_worst_ms"]);
       auto& b = best[c];
       b.second = m["predicted_sessions"];
       if (m["late"] == 0 && m["steps"] >= 0.99 * m["expected_steps"])

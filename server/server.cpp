@@ -197,10 +197,15 @@ void Server::publish(Hosted& h, const StepOutput& out, int32_t stream_status, do
   dds_write(state_writer_.get(), &s);
 }
 
+void Server::Worst::note(int64_t v) {
+  for (int64_t worst = ns; v > worst;)
+    if (ns.compare_exchange_weak(worst, v)) break;
+}
+
 void Server::note_start_delay(Clock::duration delay) {
   const int64_t ns = std::chrono::duration_cast<std::chrono::nanoseconds>(delay).count();
-  for (int64_t worst = worst_start_delay_ns_; ns > worst;)
-    if (worst_start_delay_ns_.compare_exchange_weak(worst, ns)) break;
+  worst_start_load_.note(ns);
+  worst_start_second_.note(ns);
 }
 
 std::vector<std::string> Server::model_names() const {
@@ -260,6 +265,14 @@ void Server::periodic() {
       it = last_seen_.erase(it);
     }
   }
+  // Late paced steps are warned of once a second at most, with how late the worst one started: when they
+  // come, and whether the server was waiting (a start long after due) or computing (a start on time).
+  const double worst_ms = worst_start_second_.take_ms();
+  if (const uint64_t late = missed_total_; late > late_reported_) {
+    spdlog::warn("{} paced steps late in the last second; the latest started {:.2f} ms after it was due",
+                 late - late_reported_, worst_ms);
+    late_reported_ = late;
+  }
   if (config_.load_log_s > 0 &&
       std::chrono::duration<double>(now - last_load_log_).count() >= config_.load_log_s) {
     last_load_log_ = now;
@@ -272,8 +285,7 @@ void Server::periodic() {
     spdlog::info(
         "load: {} sessions ({} streaming) of {}, workers {:.0f} % busy, {} paced steps late in all, the "
         "latest paced step since the last line started {:.2f} ms after it was due",
-        open, streaming, config_.capacity, 100 * load_, missed_total_.load(),
-        1e-6 * static_cast<double>(worst_start_delay_ns_.exchange(0)));
+        open, streaming, config_.capacity, 100 * load_, missed_total_.load(), worst_start_load_.take_ms());
   }
   last_periodic_ = now;
 }

@@ -72,7 +72,13 @@ class Server {
   std::mutex models_mutex_;
   std::map<std::string, RobotModelPtr> models_;
   std::atomic<uint64_t> missed_total_{0};
-  std::atomic<int64_t> worst_start_delay_ns_{0};  // since the last load line
+  // The latest start of a paced step after its due time [ns], since the last load line / the last second.
+  struct Worst {
+    std::atomic<int64_t> ns{0};
+    void note(int64_t v);
+    double take_ms() { return 1e-6 * static_cast<double>(ns.exchange(0)); }
+  } worst_start_load_, worst_start_second_;
+  uint64_t late_reported_ = 0;  // missed_total_ at the last "steps late" warning (dispatcher thread)
   double load_ = 0;
   Clock::time_point started_ = Clock::now(), last_periodic_, last_load_log_;
 };
