@@ -85,8 +85,9 @@ double interleaved_rate(const HostingCase& c, int n) {
 }
 
 // A thread of this process that sleeps 1 ms at a time through the window, as wakeup/1ms does alone: how late
-// its wake-ups come while the server works. A wake-up many ms late with the server far from full CPU is the
-// VM pausing (every thread of every process at once), which no server can hide from a 12 ms deadline.
+// its wake-ups come while the server works. A wake-up many ms late means the machine could not run a thread
+// for that long — the VM paused, or both cores were busy (a burst of the server's own work): the server's
+// per-second "paced steps late" warnings (stderr) tell when.
 struct FreezeProbe {
   double worst_ms = 0;
   int over_5ms = 0;
