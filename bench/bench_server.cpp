@@ -314,7 +314,6 @@ class ServerReporter : public benchmark::ConsoleReporter {
 };
 
 void register_benchmarks() {
-  const double default_substep = SessionOptions{}.substep_max;
   for (auto [name, dynamics] :
        {std::pair{"kinematic", DynamicsBackend::None}, {"ode", DynamicsBackend::Ode}}) {
     benchmark::RegisterBenchmark((std::string("rtt/") + name).c_str(), rtt_benchmark, dynamics)
