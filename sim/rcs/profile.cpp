@@ -16,6 +16,8 @@ void Profile::add(double duration, double jerk, double a0) {
     const double t = q.duration;
     p.p0 = q.p0 + q.v0 * t + q.a0 * t * t / 2 + q.jerk * t * t * t / 6;
     p.v0 = q.v0 + q.a0 * t + q.jerk * t * t / 2;
+  } else {
+    p.v0 = v_start_;
   }
   pieces_[count_++] = p;
   duration_ += duration;
@@ -66,15 +68,15 @@ Profile Profile::rest_to_rest(ProfileKind kind, double distance, const ProfileLi
 }
 
 void Profile::stretch_to(double duration) {
-  if (duration_ > 0 && duration > this->duration()) {
+  if (rests_at_ends() && duration_ > 0 && duration > this->duration()) {
     scale_ = duration / duration_;
     stretched_ = duration;
   }
 }
 
 MotionSample Profile::sample(double t) const {
+  if (count_ == 0) return {0, sign_ * v_end_, sign_ * a_end_, 0};  // zero length: equal boundary states
   MotionSample s;
-  if (count_ == 0) return s;
   double tau = std::clamp(t / scale_, 0.0, duration_);
   int k = 0;
   while (k < count_ - 1 && tau > pieces_[k].duration) tau -= pieces_[k++].duration;
@@ -84,7 +86,7 @@ MotionSample Profile::sample(double t) const {
   s.v = q.v0 + q.a0 * tau + q.jerk * tau * tau / 2;
   s.a = q.a0 + q.jerk * tau;
   s.j = q.jerk;
-  if (t >= duration()) s = {length_, 0, 0, 0};  // the end is exact, not a sum of rounded pieces
+  if (t >= duration()) s = {length_, v_end_, a_end_, 0};  // the end is exact, not a sum of rounded pieces
   const double k1 = 1 / scale_;
   return {sign_ * s.p, sign_ * s.v * k1, sign_ * s.a * k1 * k1, sign_ * s.j * k1 * k1 * k1};
 }
