@@ -109,7 +109,8 @@ void WorkerPool::work() {
     if (stopping_) return;  // nothing left in line
     if (!timekeeper_ && !timed_.empty()) {
       timekeeper_ = true;
-      timer_cv_.wait_until(lock, timed_.top().due);
+      const Clock::time_point due = timed_.top().due;  // a copy: the heap may grow while this waits
+      timer_cv_.wait_until(lock, due);
       timekeeper_ = false;
     } else {
       ++idle_;
