@@ -8,6 +8,7 @@
 #include "sim/rcs/blend.hpp"
 #include "sim/rcs/fine_interpolation.hpp"
 #include "sim/rcs/interpolator.hpp"
+#include "sim/rcs/profile.hpp"
 
 namespace rds::bench {
 namespace {
@@ -99,6 +100,32 @@ BENCHMARK_DEFINE_F(RobotFixture, rcs_ptp_profiles_6_axes)(benchmark::State& stat
   record_tail(state, [&] { call_ptp_profiles(*s.model, s.q0, s.ptp_targets[k++ % 64]); });
 }
 
+// One path-parameter profile between moving boundary states (the look-ahead's unit of planning, #13): 256
+// seeded random problems under the Puma's Cartesian limits (V 0.3–2 m/s, A 2 m/s², J 10 m/s³), each solvable,
+// in every regime between() has (cruise at V, peak below V by bisection, dip by scan).
+BENCHMARK_DEFINE_F(RobotFixture, rcs_profile_between_smooth)(benchmark::State& state) {
+  struct Case {
+    double distance;
+    BoundaryState start, end;
+    ProfileLimits limits;
+  };
+  std::vector<Case> cases;
+  std::mt19937 rng(kSeed);
+  auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  while (cases.size() < 256) {
+    const ProfileLimits lim{uniform(0.3, 2.0), 2.0, 10.0};
+    Case c{uniform(0.001, 0.5), {uniform(0, lim.v), uniform(-0.5, 0.5)}, {uniform(0, lim.v), 0}, lim};
+    if (Profile::between(ProfileKind::Smooth, c.distance, c.start, c.end, c.limits).ok()) cases.push_back(c);
+  }
+  size_t k = 0;
+  auto one = [&] {
+    const Case& c = cases[k++ % cases.size()];
+    benchmark::DoNotOptimize(Profile::between(ProfileKind::Smooth, c.distance, c.start, c.end, c.limits));
+  };
+  for (auto _ : state) one();
+  record_tail(state, one);
+}
+
 BENCHMARK_DEFINE_F(RobotFixture, rcs_plan_ptp_with_samples)(benchmark::State& state) {
   Scene& s = scene();
   size_t k = 0, samples = 0;
@@ -186,6 +213,7 @@ BENCHMARK_DEFINE_F(RobotFixture, rcs_fine_interpolation_6_axes)(benchmark::State
 }
 
 BENCHMARK_REGISTER_F(RobotFixture, rcs_ptp_profiles_6_axes)->Apply(configure);
+BENCHMARK_REGISTER_F(RobotFixture, rcs_profile_between_smooth)->Apply(configure);
 BENCHMARK_REGISTER_F(RobotFixture, rcs_plan_ptp_with_samples)->Apply(configure);
 BENCHMARK_REGISTER_F(RobotFixture, rcs_lin_geometry)->Apply(configure);
 BENCHMARK_REGISTER_F(RobotFixture, rcs_plan_lin_with_samples)->Apply(configure);
@@ -206,6 +234,8 @@ int main(int argc, char** argv) {
       {
           Comparison{"PTP, 6 axes: profiles (Ruckig: 7.7 µs published)", "rcs_ptp_profiles_6_axes", "", NAN,
                      10},
+          Comparison{"profile between moving boundary states (look-ahead, 1 path parameter)",
+                     "rcs_profile_between_smooth", "", NAN, 10},
           Comparison{"PTP, 6 axes: planned with its IPO samples", "rcs_plan_ptp_with_samples", "", NAN, 10},
           Comparison{"LIN: geometry and profiles", "rcs_lin_geometry", "", NAN, 10},
           Comparison{"LIN 0.19 m: planned, every IPO sample by IK and checked", "rcs_plan_lin_with_samples",

@@ -1,0 +1,319 @@
+// Look-ahead, the 1-D junction-speed planner along a chain of path segments (lookahead.hpp).
+//
+// Breakpoints. A junction where the speed may have to be lower than on either side (a junction limit below
+// the segments' v_max) or where v_max changes is a breakpoint; the segments between two breakpoints form a
+// group planned as ONE profile over their summed length under the group's v_max, so a straight chain moves
+// exactly like one motion (its acceleration does not pass 0 at interior junctions). Groups join with a = 0:
+// at a binding junction limit the speed has a local minimum, where a C1 speed has a = 0; at a binding v_max
+// change the speed is at the lower side's limit, the end or start of a cruise there (accelerating through
+// the step would mean leaving that limit before it: a = 0 is the natural join, not a proven optimum).
+//
+// Breakpoint speeds, the classic two passes over the breakpoints: each is capped by its limit (junction
+// limit and both groups' v_max); backward from rest at the end, v_b ≤ max_entry_speed over the following
+// group to the next breakpoint's speed; forward from v_start, v_b ≤ reachable_speed over the preceding
+// group. After both passes every group's change fits its length: where the forward pass lowered v_b it is
+// the speed a full acceleration reaches, elsewhere the backward bound holds, and a lower speed only shortens
+// a braking. Profile::between then joins neighbouring breakpoints (rest_to_rest when both are at rest, the
+// exact closed form of "one motion").
+//
+// Merging. A breakpoint whose speed ends below its own limit (limited by reachability, not binding) forces a
+// needless a = 0: its two groups are merged into one profile and the chain re-planned (a merge raises no
+// bound elsewhere: reachability over a longer group is at least that over its parts). The merged profile may
+// pass the junction faster than the a = 0 plan did (it arrives still accelerating or already braking), so
+// it is checked where it passes each junction limit and, where the v_max of its segments differ, over each
+// slower segment; a merge that breaks a limit, or makes the whole chain slower, is undone and the breakpoint
+// kept (at a = 0 below its limit: feasible, not time-optimal). Change to the brief: a group merged across a
+// v_max change needs one profile limit, and neither choice is always right (the larger one is fast but may
+// overrun the slower segment; the smaller one is safe but slows the faster segment), so both are tried and
+// the faster feasible one is kept. Every merge removes a breakpoint and every refusal marks one kept, so the
+// loop ends after at most two plans per breakpoint.
+//
+// A v_start from which the chain cannot stop in time is an error: a profile from it would break a limit.
+#include "sim/rcs/lookahead.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+
+namespace rds {
+namespace {
+
+constexpr double kTol = 1e-12;  // relative: a merged profile keeps a limit it exceeds by at most this much
+
+std::string num(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", x);
+  return text;
+}
+
+struct Chain {
+  ProfileKind kind;
+  const std::vector<ChainSegment>& seg;
+  const std::vector<double>& jl;  // junction limits
+  double v_start;
+  ProfileLimits lim;      // a, j of the path
+  std::vector<double> s;  // (nseg + 1) where each segment starts along the chain; s.back() = length
+
+  ProfileLimits limits(double v_max) const { return {v_max, lim.a, lim.j}; }
+};
+
+Chain make_chain(ProfileKind kind, const std::vector<ChainSegment>& seg, const std::vector<double>& jl,
+                 double v_start, const ProfileLimits& lim) {
+  Chain c{kind, seg, jl, v_start, lim, {0.0}};
+  for (const ChainSegment& g : seg) c.s.push_back(c.s.back() + g.length);
+  return c;
+}
+
+struct Group {
+  int first = 0, last = 0;
+  double v_max = 0;
+};
+
+double length(const Chain& c, const Group& g) {
+  return c.s[g.last + 1] - c.s[g.first];
+}
+
+// Junction k (between segments k and k+1) where the speed may have to drop below both sides' limit.
+bool may_drop(const Chain& c, int k) {
+  return c.seg[k].v_max != c.seg[k + 1].v_max || c.jl[k] < c.seg[k].v_max;
+}
+
+std::vector<Group> initial_groups(const Chain& c) {
+  std::vector<Group> gs{{0, 0, c.seg[0].v_max}};
+  for (int k = 1; k < static_cast<int>(c.seg.size()); ++k) {
+    if (may_drop(c, k - 1))
+      gs.push_back({k, k, c.seg[k].v_max});
+    else
+      gs.back().last = k;
+  }
+  return gs;
+}
+
+// Speeds at the group boundaries (ngroups + 1): the start, the breakpoints, the end.
+struct Speeds {
+  std::vector<double> v, cap;
+};
+
+Speeds caps(const Chain& c, const std::vector<Group>& gs) {
+  const size_t m = gs.size();
+  Speeds sp;
+  sp.cap.assign(m + 1, 0.0);
+  sp.cap[0] = c.v_start;
+  for (size_t b = 1; b < m; ++b) sp.cap[b] = std::min({c.jl[gs[b - 1].last], gs[b - 1].v_max, gs[b].v_max});
+  sp.v = sp.cap;
+  return sp;
+}
+
+// Backward from rest: lowers every breakpoint to what can still slow down to the next one; returns the
+// highest start speed from which the first group can.
+double backward_pass(const Chain& c, const std::vector<Group>& gs, Speeds& sp) {
+  const size_t m = gs.size();
+  auto entry = [&](size_t g) {
+    return Profile::max_entry_speed(c.kind, length(c, gs[g]), sp.v[g + 1], c.limits(gs[g].v_max));
+  };
+  for (size_t b = m - 1; b >= 1; --b) sp.v[b] = std::min(sp.v[b], entry(b));
+  return entry(0);
+}
+
+// Forward from v_start: lowers every breakpoint to what the preceding group can accelerate to.
+void forward_pass(const Chain& c, const std::vector<Group>& gs, Speeds& sp) {
+  for (size_t b = 1; b < gs.size(); ++b) {
+    const BoundaryState from{sp.v[b - 1], 0};
+    const double reach =
+        Profile::reachable_speed(c.kind, length(c, gs[b - 1]), from, c.limits(gs[b - 1].v_max));
+    sp.v[b] = std::min(sp.v[b], reach);
+  }
+}
+
+Expected<Profile> group_profile(const Chain& c, const Group& g, double v_in, double v_out) {
+  if (v_in == 0 && v_out == 0) return Profile::rest_to_rest(c.kind, length(c, g), c.limits(g.v_max));
+  return Profile::between(c.kind, length(c, g), {v_in, 0}, {v_out, 0}, c.limits(g.v_max));
+}
+
+// The time at which the profile has covered s (its position is non-decreasing): bisection to adjacent
+// doubles.
+double time_at(const Profile& p, double s) {
+  double lo = 0, hi = p.duration();
+  if (s <= 0) return lo;
+  for (int k = 0; k < 200; ++k) {
+    const double m = 0.5 * (lo + hi);
+    if (m <= lo || m >= hi) break;
+    (p.sample(m).p < s ? lo : hi) = m;
+  }
+  return hi;
+}
+
+// Highest speed on [ta, tb]. With a = 0 at both ends a group's speed rises (or falls) to its cruise speed,
+// cruises and changes monotonically to the end speed, so it is unimodal: the ends or a ternary search.
+double max_speed(const Profile& p, double ta, double tb) {
+  auto v = [&](double t) { return p.sample(t).v; };
+  double best = std::max(v(ta), v(tb)), a = ta, b = tb;
+  for (int k = 0; k < 100 && b > a; ++k) {
+    const double m1 = a + (b - a) / 3, m2 = b - (b - a) / 3;
+    if (v(m1) < v(m2))
+      a = m1;
+    else
+      b = m2;
+  }
+  return std::max(best, v(0.5 * (a + b)));
+}
+
+// A merged group keeps the junction limits it passes and the v_max of its slower segments. Fills the speeds
+// at its interior junctions.
+bool keeps_limits(const Chain& c, const ChainGroup& g, std::vector<double>& junction_v) {
+  const Profile& p = g.profile;
+  for (int k = g.first; k < g.last; ++k) {
+    junction_v[k] = p.sample(time_at(p, c.s[k + 1] - g.s0)).v;
+    if (junction_v[k] > c.jl[k] * (1 + kTol)) return false;
+  }
+  for (int k = g.first; k <= g.last; ++k) {
+    if (c.seg[k].v_max >= g.v_max) continue;  // the profile's own limit covers it
+    const double ta = time_at(p, c.s[k] - g.s0), tb = time_at(p, c.s[k + 1] - g.s0);
+    if (max_speed(p, ta, tb) > c.seg[k].v_max * (1 + kTol)) return false;
+  }
+  return true;
+}
+
+std::string too_fast(double v_start, double v_stop) {
+  return "look-ahead: start speed " + num(v_start) +
+         " m/s is too fast to keep the chain's speed limits and " + "stop at its end (at most " +
+         num(v_stop) + " m/s); the best the robot can do is to brake as hard as the limits allow";
+}
+
+// One plan of the chain for a grouping; slack[b]: boundary b is a breakpoint below its own limit.
+struct Attempt {
+  ChainPlan plan;
+  std::vector<bool> slack;
+};
+
+Expected<Attempt> build(const Chain& c, const std::vector<Group>& gs) {
+  Speeds sp = caps(c, gs);
+  const double v_stop = std::min(gs[0].v_max, backward_pass(c, gs, sp));
+  if (c.v_start > v_stop) return Error{too_fast(c.v_start, v_stop)};
+  forward_pass(c, gs, sp);
+  Attempt at;
+  ChainPlan& plan = at.plan;
+  plan.length = c.s.back();
+  plan.junction_v.assign(c.seg.size() - 1, 0.0);
+  double t0 = 0;
+  for (size_t g = 0; g < gs.size(); ++g) {
+    Expected<Profile> p = group_profile(c, gs[g], sp.v[g], sp.v[g + 1]);
+    if (!p)
+      return Error{"look-ahead: segments " + std::to_string(gs[g].first) + ".." + std::to_string(gs[g].last) +
+                   ": " + p.error()};
+    ChainGroup cg{gs[g].first, gs[g].last, gs[g].v_max, c.s[gs[g].first], t0, std::move(p).value()};
+    if (!keeps_limits(c, cg, plan.junction_v)) return Error{"look-ahead: a merged profile breaks a limit"};
+    if (g > 0) plan.junction_v[gs[g].first - 1] = sp.v[g];
+    t0 += cg.profile.duration();
+    plan.groups.push_back(std::move(cg));
+  }
+  at.slack.assign(gs.size() + 1, false);
+  for (size_t b = 1; b < gs.size(); ++b) at.slack[b] = sp.v[b] < sp.cap[b];
+  return at;
+}
+
+std::vector<Group> merged(const std::vector<Group>& gs, size_t b, double v_max) {
+  std::vector<Group> out(gs.begin(), gs.begin() + static_cast<long>(b) - 1);
+  out.push_back({gs[b - 1].first, gs[b].last, v_max});
+  out.insert(out.end(), gs.begin() + static_cast<long>(b) + 1, gs.end());
+  return out;
+}
+
+// Merges the groups at boundary b under the faster of the two v_max choices that keeps every limit and
+// does not slow the chain down; false (nothing changed) if neither does.
+bool try_merge(const Chain& c, std::vector<Group>& gs, Attempt& cur, size_t b) {
+  const double va = gs[b - 1].v_max, vb = gs[b].v_max;
+  std::optional<std::pair<std::vector<Group>, Attempt>> best;
+  std::vector<double> choices{std::max(va, vb)};
+  if (va != vb) choices.push_back(std::min(va, vb));
+  for (double v_max : choices) {
+    std::vector<Group> candidate = merged(gs, b, v_max);
+    Expected<Attempt> at = build(c, candidate);
+    if (!at) continue;
+    const double t = at->plan.duration();
+    if (t > cur.plan.duration() * (1 + kTol)) continue;
+    if (!best || t < best->second.plan.duration()) best.emplace(std::move(candidate), std::move(at).value());
+  }
+  if (!best) return false;
+  gs = std::move(best->first);
+  cur = std::move(best->second);
+  return true;
+}
+
+std::optional<std::string> validate(ProfileKind kind, const std::vector<ChainSegment>& seg,
+                                    const std::vector<double>& jl, const ProfileLimits& lim) {
+  if (seg.empty()) return "look-ahead: the chain has no segments";
+  if (jl.size() != seg.size() - 1)
+    return "look-ahead: expected " + std::to_string(seg.size() - 1) +
+           " junction limits (one between each two segments), got " + std::to_string(jl.size());
+  for (size_t k = 0; k < seg.size(); ++k) {
+    const std::string name = "look-ahead: segment " + std::to_string(k) + ": ";
+    if (!(seg[k].length > 0) || !std::isfinite(seg[k].length))
+      return name + "length must be finite and > 0, got " + num(seg[k].length);
+    if (!(seg[k].v_max > 0) || !std::isfinite(seg[k].v_max))
+      return name + "v_max must be finite and > 0, got " + num(seg[k].v_max);
+  }
+  for (size_t k = 0; k < jl.size(); ++k)
+    if (!(jl[k] >= 0))
+      return "look-ahead: junction " + std::to_string(k) + ": speed limit must be >= 0 (+inf: none), got " +
+             num(jl[k]);
+  const bool smooth = kind == ProfileKind::Smooth;
+  if (!(lim.a > 0) || !std::isfinite(lim.a) || (smooth && (!(lim.j > 0) || !std::isfinite(lim.j))))
+    return "look-ahead: path limits must be positive and finite (A = " + num(lim.a) + ", J = " + num(lim.j) +
+           ")";
+  return std::nullopt;
+}
+
+}  // namespace
+
+double ChainPlan::duration() const {
+  return groups.empty() ? 0 : groups.back().t0 + groups.back().profile.duration();
+}
+
+MotionSample ChainPlan::sample(double t) const {
+  if (groups.empty() || t >= duration()) return {length, 0, 0, 0};
+  auto later = std::upper_bound(groups.begin() + 1, groups.end(), t,
+                                [](double time, const ChainGroup& g) { return time < g.t0; });
+  const ChainGroup& g = *(later - 1);
+  MotionSample s = g.profile.sample(std::max(t, 0.0) - g.t0);
+  s.p += g.s0;
+  return s;
+}
+
+Expected<ChainPlan> plan_chain(ProfileKind kind, const std::vector<ChainSegment>& segments,
+                               const std::vector<double>& junction_limit, double v_start,
+                               const ProfileLimits& path_limits) {
+  if (auto bad = validate(kind, segments, junction_limit, path_limits)) return Error{*bad};
+  if (!(v_start >= 0 && v_start <= segments[0].v_max))
+    return Error{"look-ahead: start speed " + num(v_start) +
+                 " outside [0, v_max of segment 0 = " + num(segments[0].v_max) + "]"};
+  const Chain c = make_chain(kind, segments, junction_limit, v_start, path_limits);
+  std::vector<Group> gs = initial_groups(c);
+  Expected<Attempt> first = build(c, gs);
+  if (!first) return Error{first.error()};
+  Attempt cur = std::move(first).value();
+  std::vector<bool> kept(segments.size() - 1, false);  // junctions whose merge was refused
+  for (;;) {
+    size_t b = 1;
+    while (b < gs.size() && !(cur.slack[b] && !kept[gs[b - 1].last])) ++b;
+    if (b >= gs.size()) break;
+    if (!try_merge(c, gs, cur, b)) kept[gs[b - 1].last] = true;
+  }
+  return std::move(cur.plan);
+}
+
+Expected<double> max_start_speed(ProfileKind kind, const std::vector<ChainSegment>& segments,
+                                 const std::vector<double>& junction_limit,
+                                 const ProfileLimits& path_limits) {
+  if (auto bad = validate(kind, segments, junction_limit, path_limits)) return Error{*bad};
+  const Chain c = make_chain(kind, segments, junction_limit, 0, path_limits);
+  const std::vector<Group> gs = initial_groups(c);
+  Speeds sp = caps(c, gs);
+  return std::min(gs[0].v_max, backward_pass(c, gs, sp));
+}
+
+}  // namespace rds
