@@ -64,7 +64,8 @@ BoundaryState reversed(const BoundaryState& s) {
 // Time-optimal change (v, a) → (vt, 0). Ramp: one constant-A segment. Smooth, in the direction s of the
 // change: jerk a to the peak a_p, hold a_p, jerk a_p to 0, with the speed gain (a_p² − a²)/(2J) + a_p·t_hold
 // + a_p²/(2J) = Δv: a_p = √(J·Δv + a²/2) without a hold, else a_p = A.
-Change change_to(ProfileKind kind, const BoundaryState& from, double vt, const ProfileLimits& lim) {
+// The segments only (not integrated): change_from reverses them and integrates the result itself.
+Change change_segments(ProfileKind kind, const BoundaryState& from, double vt, const ProfileLimits& lim) {
   Change c;
   const double A = lim.a, J = lim.j, v = from.v, a = from.a;
   if (kind == ProfileKind::Ramp) {
@@ -81,14 +82,20 @@ Change change_to(ProfileKind kind, const BoundaryState& from, double vt, const P
     c.push(hold, 0, s * ap);
     c.push(ap / J, -s * J, s * ap);
   }
-  c.integrate(v);
+  return c;
+}
+
+// The same change with its time and distance.
+Change change_to(ProfileKind kind, const BoundaryState& from, double vt, const ProfileLimits& lim) {
+  Change c = change_segments(kind, from, vt, lim);
+  c.integrate(from.v);
   return c;
 }
 
 // The change (vt, 0) → end is the time reverse of reversed(end) → (vt, 0): its segments in reverse order,
 // the same jerks, each starting at minus the acceleration the reversed one ends with.
 Change change_from(ProfileKind kind, double vt, const BoundaryState& end, const ProfileLimits& lim) {
-  const Change r = change_to(kind, reversed(end), vt, lim);
+  const Change r = change_segments(kind, reversed(end), vt, lim);
   Change c;
   for (int k = r.n - 1; k >= 0; --k) {
     const Segment& g = r.seg[k];
@@ -161,17 +168,80 @@ double golden_min(double a, double b, const F& f) {
   return f1 <= f2 ? x1 : x2;
 }
 
-// Largest vp ∈ [v_lo, V] whose two changes fit: above both natural speeds both changes accelerate towards
-// vp, so their distance increases with vp and the time with a cruise decreases (d'(vp) ≥ vp·t'(vp)).
-// Ramp: (2·vp² − v0² − v1²)/(2A) = D in closed form; Smooth: bisection.
-double peak_speed(const Problem& pb, double v_lo) {
-  auto fit = [&](double vp) { return changes_fit(plan_at(pb, vp), 0); };
+// Peak acceleration of the accelerating change (v, a) → (vp, 0), vp above its natural speed (change_to
+// with s = +1; a² is the same for an end state and its reverse).
+double peak_acc(const BoundaryState& s, double vp, const ProfileLimits& lim) {
+  return std::min(lim.a, std::sqrt(std::max(0.0, lim.j * (vp - s.v) + s.a * s.a / 2)));
+}
+
+// d'(vp) of the two accelerating changes: each contributes vp/a_p + a_p/(2J) (the distance grows with the
+// speed before the last jerk phase, vp − a_p²/(2J), over a_p, plus a_p/J for that phase); ∞ where a change
+// vanishes (a_p = 0).
+double no_cruise_slope(const Problem& pb, double vp) {
+  double slope = 0;
+  for (const BoundaryState* s : {&pb.start, &pb.end}) {
+    const double ap = peak_acc(*s, vp, pb.lim);
+    slope += vp / ap + ap / (2 * pb.lim.j);
+  }
+  return slope;
+}
+
+// Next guess for the root of rest(vp) = 0 from p. Where both changes hold A, d(vp) = vp²/A + A·vp/J + C
+// exactly, so the quadratic gives the root of that piece at once; elsewhere a Newton step.
+double next_guess(const Problem& pb, const Plan& p) {
+  const double A = pb.lim.a, J = pb.lim.j, x = p.vp;
+  if (peak_acc(pb.start, x, pb.lim) == A && peak_acc(pb.end, x, pb.lim) == A) {
+    const double k = A / J, c = p.rest + x * x / A + k * x;  // D − C
+    return A / 2 * (std::sqrt(k * k + 4 * c / A) - k);
+  }
+  return x + p.rest / no_cruise_slope(pb, x);
+}
+
+// Shrinks lo (fits) < hi (does not) to adjacent doubles by probing next to the side the search ended on
+// (a converged iterate is within a few ulps of the boundary); bisection if that takes too long.
+template <class Eval>
+Plan adjacent_fit(Plan lo, Plan hi, bool from_lo, const Eval& eval) {
+  for (int k = 0; k < 8; ++k) {
+    const double probe = from_lo ? std::nextafter(lo.vp, hi.vp) : std::nextafter(hi.vp, lo.vp);
+    if (probe >= hi.vp || probe <= lo.vp) return lo;
+    const Plan p = eval(probe);
+    if (changes_fit(p, 0) != from_lo) return changes_fit(p, 0) ? p : lo;  // the boundary is crossed
+    (from_lo ? lo : hi) = p;
+  }
+  return eval(boundary(lo.vp, hi.vp, [&](double vp) { return changes_fit(eval(vp), 0); }));
+}
+
+// Largest vp ∈ [v_lo, V] whose two changes fit, given both plans (at_lo fits to the tolerance, at_v does
+// not): above both natural speeds both changes accelerate towards vp, so their distance increases with vp
+// and the time with a cruise decreases (d'(vp) ≥ vp·t'(vp)). Ramp: (2·vp² − v0² − v1²)/(2A) = D in closed
+// form; Smooth: a bracketed Newton (quadratic steps where both changes reach A), falling back to bisection
+// when a step leaves the bracket or does not halve the remaining distance. Both end at the same adjacent
+// doubles the plain bisection found (about 60 plan evaluations, now typically 4–8).
+Plan peak_plan(const Problem& pb, const Plan& at_lo, const Plan& at_v) {
+  if (!changes_fit(at_lo, 0)) return at_lo;  // fits only to the tolerance
+  auto eval = [&](double vp) { return plan_at(pb, vp); };
+  Plan lo = at_lo, hi = at_v;
   if (pb.kind == ProfileKind::Ramp) {
     const double vp = std::sqrt(pb.lim.a * pb.distance + (sq(pb.start.v) + sq(pb.end.v)) / 2);
-    if (vp >= v_lo && vp <= pb.lim.v && fit(vp)) return vp;
+    if (!(vp > lo.vp && vp < hi.vp)) return adjacent_fit(lo, hi, true, eval);
+    const Plan p = eval(vp);
+    if (changes_fit(p, 0)) return p;  // as computed (it need not be the largest double that fits)
+    return adjacent_fit(lo, p, false, eval);
   }
-  if (!fit(v_lo)) return v_lo;  // fits only to the tolerance
-  return boundary(v_lo, pb.lim.v, fit);
+  Plan p = hi;
+  bool bisect = false;  // the last step did not halve |rest|
+  for (int k = 0; k < 100; ++k) {
+    double x = next_guess(pb, p);
+    if (!bisect && std::fabs(x - p.vp) <= 4e-16 * x) break;  // p is within a few ulps of the boundary
+    const bool newton = !bisect && x > lo.vp && x < hi.vp;
+    if (!newton) x = 0.5 * (lo.vp + hi.vp);
+    if (x <= lo.vp || x >= hi.vp) return lo;  // adjacent doubles
+    const double last_rest = p.rest;
+    p = eval(x);
+    (changes_fit(p, 0) ? lo : hi) = p;
+    bisect = newton && std::fabs(p.rest) > 0.5 * std::fabs(last_rest);
+  }
+  return adjacent_fit(lo, hi, changes_fit(p, 0), eval);
 }
 
 // Below the larger natural speed v_lo (Smooth only) the distance is not monotone in vp: it has a cusp (a
@@ -193,46 +263,52 @@ std::optional<Plan> best_below(const Problem& pb, double v_lo) {
   auto exact = [&](double vp) { return fits(plan_at(pb, vp), 0); };
   double best = kInf, best_vp = 0;
   size_t best_k = vs.size();
-  auto consider = [&](double vp, size_t k) {
-    const double t = time_at(vp);
+  auto consider = [&](double vp, double t, size_t k) {  // t = time_at(vp), each speed planned once
     if (t < best) best = t, best_vp = vp, best_k = k;
   };
   bool prev_fit = false;
   for (size_t k = 0; k < vs.size(); ++k) {
-    const bool f = time_at(vs[k]) < kInf;
-    if (f) consider(vs[k], k);
-    if (k > 0 && f != prev_fit) consider(boundary(vs[k - 1], vs[k], exact), vs.size());
+    const double t = time_at(vs[k]);
+    const bool f = t < kInf;
+    if (f) consider(vs[k], t, k);
+    if (k > 0 && f != prev_fit) {
+      const double b = boundary(vs[k - 1], vs[k], exact);
+      consider(b, time_at(b), vs.size());
+    }
     prev_fit = f;
   }
   if (best == kInf) return std::nullopt;
   if (best_k < vs.size()) {  // a cruise may pay off between two samples
     const double lo = vs[best_k > 0 ? best_k - 1 : 0], hi = vs[std::min(best_k + 1, vs.size() - 1)];
-    consider(golden_min(lo, hi, time_at), vs.size());
+    const double g = golden_min(lo, hi, time_at);
+    consider(g, time_at(g), vs.size());
   }
   return plan_at(pb, best_vp);
 }
 
 std::optional<Plan> best_plan(const Problem& pb) {
   const double V = pb.lim.v;
-  Plan p = plan_at(pb, V);
-  if (fits(p, pb.tol())) return p;  // V reached, with a cruise
+  const Plan at_v = plan_at(pb, V);
+  if (fits(at_v, pb.tol())) return at_v;  // V reached, with a cruise
   const double v_lo = std::clamp(
       std::max(natural_speed(pb.kind, pb.start, pb.lim), natural_speed(pb.kind, reversed(pb.end), pb.lim)),
       0.0, V);
-  if (changes_fit(plan_at(pb, v_lo), pb.tol())) return plan_at(pb, peak_speed(pb, v_lo));  // peak below V
+  const Plan at_lo = plan_at(pb, v_lo);
+  if (changes_fit(at_lo, pb.tol())) return peak_plan(pb, at_lo, at_v);  // peak below V
   if (pb.kind == ProfileKind::Smooth) return best_below(pb, v_lo);
   return std::nullopt;  // ramps: every vp below v_lo needs at least as much distance
 }
 
 std::optional<std::string> check_state(const char* name, const BoundaryState& s, const Problem& pb) {
   const ProfileLimits& L = pb.lim;
-  const std::string state = std::string(name) + " state (v = " + num(s.v) + ", a = " + num(s.a) + ")";
+  // Formatted only on failure: two snprintf calls cost more than planning a whole profile at V.
+  auto state = [&] { return std::string(name) + " state (v = " + num(s.v) + ", a = " + num(s.a) + ")"; };
   if (!(s.v >= 0 && s.v <= L.v * (1 + kRelTol)))
-    return "profile: " + state + ": speed outside [0, V = " + num(L.v) + "]";
+    return "profile: " + state() + ": speed outside [0, V = " + num(L.v) + "]";
   if (!(std::fabs(s.a) <= L.a * (1 + kRelTol)))
-    return "profile: " + state + ": acceleration outside [-A, A], A = " + num(L.a);
+    return "profile: " + state() + ": acceleration outside [-A, A], A = " + num(L.a);
   if (pb.kind == ProfileKind::Ramp && s.a != 0)
-    return "profile: " + state + ": ramp profiles need a = 0 at both ends (their acceleration jumps)";
+    return "profile: " + state() + ": ramp profiles need a = 0 at both ends (their acceleration jumps)";
   return std::nullopt;
 }
 
