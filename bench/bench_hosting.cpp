@@ -18,6 +18,10 @@ struct HostingCase {
   const char* name;
   DynamicsBackend dynamics;
   double substep_max;
+  // false: the streams start one right after the other, so they run the same program in near lockstep and
+  // plan the same motion at the same moment (a batch started at once: the worst case). true: their starts
+  // are spread evenly over one copy of the program (independent cells).
+  bool staggered = false;
 };
 
 // One local session running the program (3 copies, as bench_session) unpaced: simulated s per wall s (the
@@ -26,8 +30,9 @@ struct LocalRate {
   double real_time_factor = 0, copy_s = 0;
 };
 LocalRate local_rate(const HostingCase& c) {
-  static std::map<std::string, LocalRate> cache;  // one measurement per case, with the server idle
-  if (auto it = cache.find(c.name); it != cache.end()) return it->second;
+  static std::map<std::pair<DynamicsBackend, double>, LocalRate> cache;  // one per backend and substep,
+  const auto key = std::pair{c.dynamics, c.substep_max};                 // with the server idle
+  if (auto it = cache.find(key); it != cache.end()) return it->second;
   Program p = rig.program;
   for (int k = 1; k < 3; ++k)
     p.motions.insert(p.motions.end(), rig.program.motions.begin(), rig.program.motions.end());
@@ -50,7 +55,7 @@ LocalRate local_rate(const HostingCase& c) {
     rates.push_back(simulated / seconds_since(t0));
   }
   std::sort(rates.begin(), rates.end());
-  return cache[c.name] = {rates[rates.size() / 2], simulated / 3};
+  return cache[key] = {rates[rates.size() / 2], simulated / 3};
 }
 
 // N sessions in this one thread, each stepping once in turn through one copy of the program, unpaced: their
@@ -132,7 +137,7 @@ void hosting_benchmark(benchmark::State& state, HostingCase c) {
   // Each stream is the program repeated to outlast the ramp (START_STREAM one by one), the settling and the
   // window; the window checks that every stream is still running at its end.
   Program program = rig.program;
-  const double needed_s = durations.hosting_s + kSettleS + 10 + 0.005 * n;
+  const double needed_s = durations.hosting_s + kSettleS + 10 + 0.005 * n + (c.staggered ? rate.copy_s : 0);
   for (int k = 1; k < static_cast<int>(std::ceil(needed_s / rate.copy_s)); ++k)
     program.motions.insert(program.motions.end(), rig.program.motions.begin(), rig.program.motions.end());
   client::Client::Open open;
@@ -151,9 +156,14 @@ void hosting_benchmark(benchmark::State& state, HostingCase c) {
   FreezeProbe probe;
   for (auto _ : state) {
     const auto t0 = Clock::now();
-    for (auto& s : sessions)
-      if (const client::Reply r = s->start_stream(program, RunSetup{}, 1.0); r.status != RrsStatus::Ok)
+    for (size_t k = 0; k < sessions.size(); ++k) {
+      if (c.staggered)
+        std::this_thread::sleep_until(t0 + std::chrono::duration_cast<Clock::duration>(
+                                               std::chrono::duration<double>(rate.copy_s * k / n)));
+      if (const client::Reply r = sessions[k]->start_stream(program, RunSetup{}, 1.0);
+          r.status != RrsStatus::Ok)
         return state.SkipWithError(("START_STREAM: " + r.text).c_str());
+    }
     ramp = seconds_since(t0);
     std::this_thread::sleep_for(std::chrono::duration<double>(kSettleS));
     if (!tally(before, why)) return state.SkipWithError(why.c_str());
@@ -202,6 +212,9 @@ void register_hosting_benchmarks() {
       {{"ode_0.25ms", DynamicsBackend::Ode, default_substep}, {1, 4, 8, 16, 24, 32, 48}},
       {{"ode_1ms", DynamicsBackend::Ode, 1e-3}, {1, 16, 32, 64, 96, 128, 192}},
       {{"kinematic", DynamicsBackend::None, default_substep}, {1, 100, 250, 500, 1000, 1500}},
+      {{"ode_0.25ms_staggered", DynamicsBackend::Ode, default_substep, true}, {32, 48}},
+      {{"ode_1ms_staggered", DynamicsBackend::Ode, 1e-3, true}, {64, 96, 128, 192}},
+      {{"kinematic_staggered", DynamicsBackend::None, default_substep, true}, {250, 500, 1000, 1500}},
   };
   for (const auto& [c, counts] : sweeps) {
     auto* b = benchmark::RegisterBenchmark((std::string("hosting/") + c.name).c_str(), hosting_benchmark, c);

@@ -299,7 +299,7 @@ class ServerReporter : public benchmark::ConsoleReporter {
     for (const auto& [c, b] : best)
       std::printf("%s: %d sessions without a late step = %.0f %% of the predicted %.0f (target ≥ 90 %%%s)\n",
                   c.c_str(), b.first, 100 * b.first / b.second, b.second,
-                  c == "kinematic" ? " and ≥ 1000" : "");
+                  c.rfind("kinematic", 0) == 0 ? " and ≥ 1000" : "");
     std::fflush(stdout);
   }
 
