@@ -4,10 +4,10 @@
 //  - GET_NEXT_STEP round trip (RTT) p50 / p99 / p99.9 of the Puma swinging by PTP (bench_session's workload),
 //    kinematic-only and ODE, beside the same step on a local Session (the server's compute) and ddsperf's
 //    ping-pong round trip. Targets: overhead = RTT − compute ≤ 2× ddsperf's RTT at p50, ≤ 3× at p99.
-//  - Hosting: N sessions streaming models/programs/puma_corner.json (repeated) at pace 1 (12 ms IPO, paced
-//    real time) for a window (default 60 s): the late steps the server counts, steps done, server CPU.
-//    Target: no late step up to ≥ 90 % of cores × the real-time factor of one local session run unpaced;
-//    ≥ 1000 kinematic-only sessions.
+//  - Hosting (bench_hosting.cpp): N sessions streaming models/programs/puma_corner.json (repeated) at pace 1
+//    (12 ms IPO, paced real time) for a window (default 60 s), started in lockstep or staggered: the late
+//    steps the server counts, steps done, server CPU. Target: no late step up to ≥ 90 % of cores × the
+//    real-time factor of one local session run unpaced; ≥ 1000 kinematic-only sessions.
 //  - Setup: INITIALIZE → SET_INITIAL_POSITION → SET_MOTION → first GET_NEXT_STEP, p50 / p99.
 // Durations: --hosting_s= / RDS_BENCH_HOSTING_S (60), --rtt_s= / RDS_BENCH_RTT_S (10), --ddsperf_s= /
 // RDS_BENCH_DDSPERF_S (10). Results in docs/PERFORMANCE.md, "rds-server over DDS".
