@@ -33,22 +33,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <optional>
 #include <string>
 #include <utility>
 
+#include "sim/rcs/messages.hpp"
+
 namespace rds {
 namespace {
 
 constexpr double kTol = 1e-12;  // relative: a merged profile keeps a limit it exceeds by at most this much
-
-std::string num(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", x);
-  return text;
-}
 
 struct Chain {
   ProfileKind kind;
@@ -179,9 +174,10 @@ bool keeps_limits(const Chain& c, const ChainGroup& g, std::vector<double>& junc
 }
 
 std::string too_fast(double v_start, double v_stop) {
-  return "look-ahead: start speed " + num(v_start) +
+  return "look-ahead: start speed " + format_text("%.6g", v_start) +
          " m/s is too fast to keep the chain's speed limits and " + "stop at its end (at most " +
-         num(v_stop) + " m/s); the best the robot can do is to brake as hard as the limits allow";
+         format_text("%.6g", v_stop) +
+         " m/s); the best the robot can do is to brake as hard as the limits allow";
 }
 
 // One plan of the chain for a grouping; slack[b]: boundary b is a breakpoint below its own limit.
@@ -253,18 +249,18 @@ std::optional<std::string> validate(ProfileKind kind, const std::vector<ChainSeg
   for (size_t k = 0; k < seg.size(); ++k) {
     const std::string name = "look-ahead: segment " + std::to_string(k) + ": ";
     if (!(seg[k].length > 0) || !std::isfinite(seg[k].length))
-      return name + "length must be finite and > 0, got " + num(seg[k].length);
+      return name + "length must be finite and > 0, got " + format_text("%.6g", seg[k].length);
     if (!(seg[k].v_max > 0) || !std::isfinite(seg[k].v_max))
-      return name + "v_max must be finite and > 0, got " + num(seg[k].v_max);
+      return name + "v_max must be finite and > 0, got " + format_text("%.6g", seg[k].v_max);
   }
   for (size_t k = 0; k < jl.size(); ++k)
     if (!(jl[k] >= 0))
       return "look-ahead: junction " + std::to_string(k) + ": speed limit must be >= 0 (+inf: none), got " +
-             num(jl[k]);
+             format_text("%.6g", jl[k]);
   const bool smooth = kind == ProfileKind::Smooth;
   if (!(lim.a > 0) || !std::isfinite(lim.a) || (smooth && (!(lim.j > 0) || !std::isfinite(lim.j))))
-    return "look-ahead: path limits must be positive and finite (A = " + num(lim.a) + ", J = " + num(lim.j) +
-           ")";
+    return "look-ahead: path limits must be positive and finite (A = " + format_text("%.6g", lim.a) +
+           ", J = " + format_text("%.6g", lim.j) + ")";
   return std::nullopt;
 }
 
@@ -289,8 +285,8 @@ Expected<ChainPlan> plan_chain(ProfileKind kind, const std::vector<ChainSegment>
                                const ProfileLimits& path_limits) {
   if (auto bad = validate(kind, segments, junction_limit, path_limits)) return Error{*bad};
   if (!(v_start >= 0 && v_start <= segments[0].v_max))
-    return Error{"look-ahead: start speed " + num(v_start) +
-                 " outside [0, v_max of segment 0 = " + num(segments[0].v_max) + "]"};
+    return Error{"look-ahead: start speed " + format_text("%.6g", v_start) +
+                 " outside [0, v_max of segment 0 = " + format_text("%.6g", segments[0].v_max) + "]"};
   const Chain c = make_chain(kind, segments, junction_limit, v_start, path_limits);
   std::vector<Group> gs = initial_groups(c);
   Expected<Attempt> first = build(c, gs);

@@ -5,10 +5,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <optional>
 #include <string>
+
+#include "sim/rcs/messages.hpp"
 
 namespace rds {
 namespace {
@@ -18,12 +19,6 @@ constexpr double kRelTol = 1e-12;  // a distance "fits" to this fraction of D; i
 
 double sq(double x) {
   return x * x;
-}
-
-std::string num(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", x);
-  return text;
 }
 
 struct Segment {
@@ -302,11 +297,14 @@ std::optional<Plan> best_plan(const Problem& pb) {
 std::optional<std::string> check_state(const char* name, const BoundaryState& s, const Problem& pb) {
   const ProfileLimits& L = pb.lim;
   // Formatted only on failure: two snprintf calls cost more than planning a whole profile at V.
-  auto state = [&] { return std::string(name) + " state (v = " + num(s.v) + ", a = " + num(s.a) + ")"; };
+  auto state = [&] {
+    return std::string(name) + " state (v = " + format_text("%.6g", s.v) +
+           ", a = " + format_text("%.6g", s.a) + ")";
+  };
   if (!(s.v >= 0 && s.v <= L.v * (1 + kRelTol)))
-    return "profile: " + state() + ": speed outside [0, V = " + num(L.v) + "]";
+    return "profile: " + state() + ": speed outside [0, V = " + format_text("%.6g", L.v) + "]";
   if (!(std::fabs(s.a) <= L.a * (1 + kRelTol)))
-    return "profile: " + state() + ": acceleration outside [-A, A], A = " + num(L.a);
+    return "profile: " + state() + ": acceleration outside [-A, A], A = " + format_text("%.6g", L.a);
   if (pb.kind == ProfileKind::Ramp && s.a != 0)
     return "profile: " + state() + ": ramp profiles need a = 0 at both ends (their acceleration jumps)";
   return std::nullopt;
@@ -319,11 +317,11 @@ std::optional<std::string> validate(Problem& pb) {
   const bool smooth = pb.kind == ProfileKind::Smooth;
   if (!(L.v > 0 && L.a > 0 && (!smooth || L.j > 0)) || !std::isfinite(L.v) || !std::isfinite(L.a) ||
       (smooth && !std::isfinite(L.j)))
-    return "profile: limits must be positive and finite (V = " + num(L.v) + ", A = " + num(L.a) +
-           ", J = " + num(L.j) + ")";
+    return "profile: limits must be positive and finite (V = " + format_text("%.6g", L.v) +
+           ", A = " + format_text("%.6g", L.a) + ", J = " + format_text("%.6g", L.j) + ")";
   if (!(pb.distance >= 0) || !std::isfinite(pb.distance))
     return "profile: distance must be finite and >= 0 (the path parameter moves forward), got " +
-           num(pb.distance);
+           format_text("%.6g", pb.distance);
   if (auto bad = check_state("start", pb.start, pb)) return bad;
   if (auto bad = check_state("end", pb.end, pb)) return bad;
   for (BoundaryState* s : {&pb.start, &pb.end})
@@ -332,11 +330,15 @@ std::optional<std::string> validate(Problem& pb) {
   const double ns = natural_speed(pb.kind, pb.start, L), ne = natural_speed(pb.kind, reversed(pb.end), L);
   const double lo = -kRelTol * L.v, hi = L.v * (1 + kRelTol);
   if (!(ns >= lo && ns <= hi))
-    return "profile: start state (v = " + num(pb.start.v) + ", a = " + num(pb.start.a) +
-           ") leaves 0 <= v <= V before its acceleration can reach 0 (at v = " + num(ns) + ")";
+    return "profile: start state (v = " + format_text("%.6g", pb.start.v) +
+           ", a = " + format_text("%.6g", pb.start.a) +
+           ") leaves 0 <= v <= V before its acceleration can reach 0 (at v = " + format_text("%.6g", ns) +
+           ")";
   if (!(ne >= lo && ne <= hi))
-    return "profile: end state (v = " + num(pb.end.v) + ", a = " + num(pb.end.a) +
-           ") can only be entered from outside 0 <= v <= V (from v = " + num(ne) + " at a = 0)";
+    return "profile: end state (v = " + format_text("%.6g", pb.end.v) +
+           ", a = " + format_text("%.6g", pb.end.a) +
+           ") can only be entered from outside 0 <= v <= V (from v = " + format_text("%.6g", ne) +
+           " at a = 0)";
   return std::nullopt;
 }
 
@@ -356,9 +358,10 @@ double lowest_braking_speed(const Problem& pb) {
 // Why the end state is out of reach: accelerating (or braking) as hard as the limits allow ends short of
 // its speed, or reaches the speed but not with its acceleration.
 std::string unreachable(const Problem& pb) {
-  std::string text = "profile: end state (v = " + num(pb.end.v) + ", a = " + num(pb.end.a) +
-                     ") is not reachable within distance " + num(pb.distance) +
-                     " from (v = " + num(pb.start.v) + ", a = " + num(pb.start.a) + "): ";
+  std::string text = "profile: end state (v = " + format_text("%.6g", pb.end.v) +
+                     ", a = " + format_text("%.6g", pb.end.a) + ") is not reachable within distance " +
+                     format_text("%.6g", pb.distance) + " from (v = " + format_text("%.6g", pb.start.v) +
+                     ", a = " + format_text("%.6g", pb.start.a) + "): ";
   const double ns = natural_speed(pb.kind, pb.start, pb.lim);
   const bool up = natural_speed(pb.kind, reversed(pb.end), pb.lim) >= ns;
   const double best =
@@ -368,8 +371,8 @@ std::string unreachable(const Problem& pb) {
   else if (!up && best > pb.end.v)
     text += "too short to brake";
   else
-    text += "too short to end with acceleration " + num(pb.end.a);
-  return text + "; the best reachable end speed is " + num(best) + " (a = 0)";
+    text += "too short to end with acceleration " + format_text("%.6g", pb.end.a);
+  return text + "; the best reachable end speed is " + format_text("%.6g", best) + " (a = 0)";
 }
 
 // Smooth change v0 → vt (a = 0 at both ends) over D. With A reached (vt − v0 ≥ A²/J) its distance is
@@ -422,11 +425,13 @@ Expected<Profile> Profile::with_cruise_speed(ProfileKind kind, double distance, 
   Problem pb = make_problem(kind, distance, start, end, limits);
   if (auto bad = validate(pb)) return Error{*bad};
   if (!(v_cruise >= 0 && v_cruise <= limits.v))
-    return Error{"profile: cruise speed " + num(v_cruise) + " outside [0, V = " + num(limits.v) + "]"};
+    return Error{"profile: cruise speed " + format_text("%.6g", v_cruise) +
+                 " outside [0, V = " + format_text("%.6g", limits.v) + "]"};
   const Plan plan = plan_at(pb, v_cruise);
   if (!fits(plan, pb.tol()))
-    return Error{"profile: the velocity changes through cruise speed " + num(v_cruise) + " need distance " +
-                 num(distance - plan.rest) + ", not " + num(distance)};
+    return Error{"profile: the velocity changes through cruise speed " + format_text("%.6g", v_cruise) +
+                 " need distance " + format_text("%.6g", distance - plan.rest) + ", not " +
+                 format_text("%.6g", distance)};
   return Builder::build(pb, plan);
 }
 
