@@ -29,6 +29,71 @@ void Interpolator::hold(PlannedMotion m, int from, long c0) {
   pending_c0_ = c0;
 }
 
+void Interpolator::flush_chain() {
+  if (!chain_) return;
+  chain_->close();
+  IpoSample s;
+  for (IpoStatus st = chain_->next(s, messages_, timing_); st == IpoStatus::Ok || st == IpoStatus::Final;
+       st = chain_->next(s, messages_, timing_))
+    release(s, chain_->cycle());
+  clock_ = chain_->cycle();
+  chain_.reset();
+}
+
+// A chain of one motion, not begun, whose fly-by the look-ahead cannot do well: that motion is planned
+// whole and flies by the superposition way.
+bool Interpolator::dissolve_chain() {
+  const MotionSpec first = chain_->last_spec();
+  const int first_index = chain_->last_index();
+  q_end_ = chain_->q_start();
+  chain_.reset();
+  timing_.pop_back();
+  --count_;
+  return add_planned(first, first_index);
+}
+
+// A smooth LIN/CIRC goes to the look-ahead chain when one is open, or starts one (C_DIS, nothing pending).
+bool Interpolator::add_to_chain(const MotionSpec& spec, int index, bool& taken) {
+  taken = false;
+  const bool joins = chain_ && !chain_->closed() && LookaheadChain::continues(spec);
+  if (!joins && chain_ && chain_->dissolvable() && !dissolve_chain()) return false;
+  if (!joins) {
+    if (chain_ && !chain_->closed()) {
+      const std::string why = spec.speeds.planner != ProfileKind::Smooth ? "ramp-planner motion"
+                              : spec.type == MotionType::Lin || spec.type == MotionType::Circ
+                                  ? "#JOINT-orientation motion"
+                                  : std::string(to_string(spec.type));
+      messages_.push_back(
+          {Severity::Warning, RcsCode::FlybyNotPossible,
+           chain_->last_name() +
+               ": fly-by not possible, exact stop instead: the look-ahead does not blend into a " + why +
+               " yet",
+           chain_->last_index()});
+    }
+    flush_chain();
+    if (pending_ || !LookaheadChain::starts(spec, settings_)) return true;
+    chain_.emplace(*model_, ik_, settings_, q_end_, clock_);
+  }
+  switch (chain_->add(spec, index, messages_, timing_)) {
+    case LookaheadChain::Added::Yes:
+      taken = true;
+      q_end_ = chain_->q_end();
+      return true;
+    case LookaheadChain::Added::Refused:
+      if (!joins) chain_.reset();
+      return false;
+    case LookaheadChain::Added::NotHere:
+      if (!joins)
+        chain_.reset();
+      else if (chain_->dissolvable())
+        return dissolve_chain();
+      else
+        flush_chain();
+      return true;
+  }
+  return true;
+}
+
 bool Interpolator::add(const MotionSpec& spec) {
   refused_ = true;  // until planned
   const int index = spec.id > 0 ? spec.id : count_ + 1;
@@ -37,6 +102,17 @@ bool Interpolator::add(const MotionSpec& spec) {
         {Severity::Error, RcsCode::InvalidRequest, motion_name(spec, index) + ": " + bad->text(), index});
     return false;
   }
+  bool taken = false;
+  if (!add_to_chain(spec, index, taken)) return false;
+  if (taken) {
+    ++count_;
+    refused_ = false;
+    return true;
+  }
+  return add_planned(spec, index);
+}
+
+bool Interpolator::add_planned(const MotionSpec& spec, int index) {
   const bool in_blend = spec.approx.any() || (pending_ && pending_->spec().approx.any());
   auto planned = PlannedMotion::plan(*model_, ik_, spec, index, q_end_, settings_, messages_, in_blend);
   if (!planned) return false;
@@ -105,6 +181,13 @@ bool Interpolator::add(const MotionSpec& spec) {
 }
 
 void Interpolator::finish() {
+  if (chain_ && !chain_->closed()) {
+    if (!refused_)
+      messages_.push_back({Severity::Warning, RcsCode::FlybyNoNextMotion,
+                           chain_->last_name() + ": fly-by programmed but no motion follows: exact stop",
+                           chain_->last_index()});
+    chain_->close();
+  }
   if (!pending_) return;
   const PlannedMotion& A = *pending_;
   if (!refused_)  // after a refused motion its error already says why the program stops here
@@ -117,10 +200,17 @@ void Interpolator::finish() {
 }
 
 IpoStatus Interpolator::next(IpoSample& out) {
+  if (ready_.empty() && chain_) {
+    IpoSample s;
+    const IpoStatus st = chain_->next(s, messages_, timing_);
+    if (st == IpoStatus::NeedMoreData) return st;
+    if (st == IpoStatus::Ok || st == IpoStatus::Final) release(s, chain_->cycle());
+    if (chain_->done()) chain_.reset();
+  }
   if (ready_.empty()) return pending_ ? IpoStatus::NeedMoreData : IpoStatus::Idle;
   out = std::move(ready_.front());
   ready_.pop_front();
-  return ready_.empty() && !pending_ ? IpoStatus::Final : IpoStatus::Ok;
+  return ready_.empty() && !pending_ && !chain_ ? IpoStatus::Final : IpoStatus::Ok;
 }
 
 PlanResult plan_program(const RobotModelPtr& model, const Program& program) {

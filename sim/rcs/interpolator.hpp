@@ -8,23 +8,11 @@
 #include <optional>
 #include <vector>
 
+#include "sim/rcs/interpolator_types.hpp"
+#include "sim/rcs/lookahead_chain.hpp"
 #include "sim/rcs/planned_motion.hpp"
 
 namespace rds {
-
-enum class IpoStatus {
-  Ok,            // a sample
-  Final,         // a sample, the last of everything queued: the robot is at rest at the last target
-  NeedMoreData,  // no sample: the current motion flies by and the next is not known yet
-  Idle,          // no sample: nothing queued
-};
-
-struct MotionTiming {
-  int index = 0;       // 1-based, as in the program
-  double start_s = 0;  // when it starts moving (inside the previous blend when that flew by)
-  double end_s = 0;    // when it would reach its end point; a fly-by leaves it earlier
-  bool flyby = false;  // blended into the next motion
-};
 
 class Interpolator {
  public:
@@ -42,17 +30,24 @@ class Interpolator {
   const PlannerSettings& settings() const { return settings_; }
   void set_override_speed(double fraction) { settings_.override_speed = fraction; }  // motions added next
   int motions_added() const { return count_; }
-  bool busy() const { return !ready_.empty() || pending_.has_value(); }  // samples still to come
+  bool busy() const { return !ready_.empty() || pending_.has_value() || chain_.has_value(); }
 
  private:
   void emit(const PlannedMotion& m, int from, int to, long c0);  // its samples [from, to) at cycle c0 + k
   void release(const IpoSample& s, long cycle);
   void hold(PlannedMotion m, int from, long c0);
+  bool add_to_chain(const MotionSpec& spec, int index, bool& taken);
+  bool add_planned(
+      const MotionSpec& spec,
+      int index);  // planned whole, sampled up front, blended by superposition  // taken: the chain has it
+  void flush_chain();
+  bool dissolve_chain();  // closes the look-ahead chain and releases its remaining samples
   RobotModelPtr model_;
   InverseKinematics ik_;
   PlannerSettings settings_;
   std::deque<IpoSample> ready_;
   std::optional<PlannedMotion> pending_;  // flies by: its samples from pending_from_ on wait for the next
+  std::optional<LookaheadChain> chain_;   // LIN/CIRC chain with look-ahead, sampled cycle by cycle
   int pending_from_ = 0;
   long pending_c0_ = 0;  // its start on the program clock [IPO cycles]
   long clock_ = 0;       // cycle of the last sample released to ready_

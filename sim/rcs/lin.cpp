@@ -74,6 +74,11 @@ Vec3 CartesianMotion::position_at_fraction(double s) const {
   return center_ + Eigen::AngleAxisd(s * arc_angle_, normal_) * (p0_ - center_);
 }
 
+PathCurve CartesianMotion::curve() const {
+  if (!arc_) return PathCurve::line(p0_, p1_, r0_, r1_);
+  return PathCurve::arc(p0_, center_, normal_, arc_angle_, r0_, r1_);
+}
+
 Iso3 CartesianMotion::pose(double t) const {
   Iso3 X = Iso3::Identity();
   X.translation() = position_at_fraction(length_ > 0 ? translation_.sample(t).p / length_ : 0.0);

@@ -7,6 +7,7 @@
 #include "sim/core/expected.hpp"
 #include "sim/core/types.hpp"
 #include "sim/rcs/motion_spec.hpp"
+#include "sim/rcs/path_curve.hpp"
 #include "sim/rcs/profile.hpp"
 
 namespace rds {
@@ -34,6 +35,7 @@ class CartesianMotion {
   void stretch_to(double duration);
   Iso3 pose(double t) const;                  // command TCP pose in the world at t
   Vec3 position_at_fraction(double s) const;  // the geometric path, s ∈ [0, 1] of its length
+  PathCurve curve() const;                    // the same path by arc length, orientation by path fraction
   double path_done(double t) const { return translation_.sample(t).p; }   // [m] travelled at t
   double path_speed(double t) const { return translation_.sample(t).v; }  // [m/s]
   double angle_done(double t) const { return rotation_.sample(t).p; }     // [rad] turned at t

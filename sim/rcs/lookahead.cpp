@@ -280,6 +280,13 @@ MotionSample ChainPlan::sample(double t) const {
   return s;
 }
 
+double ChainPlan::next_zero_acceleration(double t) const {
+  for (const ChainGroup& g : groups)
+    if (t < g.t0 + g.profile.duration())
+      return g.t0 + g.profile.next_zero_acceleration(std::max(0.0, t - g.t0));
+  return std::max(t, duration());
+}
+
 Expected<ChainPlan> plan_chain(ProfileKind kind, const std::vector<ChainSegment>& segments,
                                const std::vector<double>& junction_limit, double v_start,
                                const ProfileLimits& path_limits) {

@@ -38,6 +38,9 @@ struct ChainPlan {
   // Path state at time t ∈ [0, duration()] (clamped outside): p is the distance along the whole chain;
   // sample(duration()) is exactly (length, 0, 0, 0).
   MotionSample sample(double t) const;
+  // The earliest time ≥ t with a = 0 (Profile::next_zero_acceleration over the groups; the end at the
+  // latest).
+  double next_zero_acceleration(double t) const;
 };
 
 // Plans the chain from the path speed v_start (a = 0) to rest at the end of the last segment.

@@ -28,6 +28,7 @@ enum class RcsCode : int {
   FlybyNoNextMotion = 104,   // fly-by at the last motion: exact stop
   OrientationIgnored = 105,  // "constant" orientation: the target's orientation is not used
   PositioningTimeout = 106,  // session: an exact stop did not reach its point-accuracy window in time
+  LookaheadSlowed = 107,     // look-ahead: the path or the axes need a lower speed than programmed
   // Errors: the motion is refused before it starts.
   TargetOutOfReach = 201,       // no IK solution for a target pose
   TargetBeyondLimits = 202,     // target joints outside the position limits
@@ -45,6 +46,7 @@ enum class RcsCode : int {
   StateRunaway = 213,            // a joint speed passed 10× its limit
   SolverFailed = 214,            // the dynamics solver failed (ODE)
   StateOutOfRange = 215,         // the state left what a dynamics step takes (e.g. |q| > 1000 rad)
+  LookaheadSlowedStrict = 216,   // strict mode: the look-ahead would have to run slower than programmed
 };
 
 struct RcsMessage {

@@ -138,10 +138,9 @@ std::optional<VecX> joint_mode_target(const Planning& p, const VecX& q_start, co
                       (r.error.empty() ? std::string() : " (" + r.error + ")"));
 }
 
-// Uniform slow-down until the joints can follow: the path is kept, every joint's velocity scales by 1/k,
-// acceleration by 1/k², jerk by 1/k³ — so one stretch by LimitUse::stretch() suffices up to sampling.
-std::optional<std::vector<IpoSample>> plan_cartesian(const Planning& p, const VecX& q_start,
-                                                     std::optional<CartesianMotion>& cart) {
+// The LIN/CIRC's geometry and timing from its resolved targets, with the checks that need no sample:
+// a reachable target pose, a well-formed circle.
+std::optional<CartesianMotion> cartesian_geometry(const Planning& p, const VecX& q_start) {
   const auto X1 = cartesian_target(p, p.spec.target, "target");
   if (!X1) return std::nullopt;
   const MotionSpeeds& sp = p.spec.speeds;
@@ -165,13 +164,35 @@ std::optional<std::vector<IpoSample>> plan_cartesian(const Planning& p, const Ve
     made = CartesianMotion::circ(X0, via->translation(), *X1, sp.planner, lim, sp.ori);
   }
   if (!made) return p.refuse(RcsCode::InvalidGeometry, made.error());
-  CartesianMotion cm = std::move(made).value();
   if (sp.ori == OriMode::Constant && Quat(X0.linear()).angularDistance(Quat(X1->linear())) > 1e-6)
     p.warn(RcsCode::OrientationIgnored, "constant orientation: the target's orientation is not used",
            Severity::Info);
+  return std::move(made).value();
+}
+
+// A LIN/CIRC keeps the Status of its start (the shoulder and elbow bits only for #JOINT).
+bool keeps_configuration(const Planning& p, const VecX& q_start) {
+  const int kept = p.spec.speeds.ori == OriMode::Joint ? 3 : 7;
+  const auto status = [&](const VecX& q) { return p.ik.status_bits(q).value_or(0) & kept; };
+  if (!p.spec.target.q || status(*p.spec.target.q) == status(q_start)) return true;
+  p.refuse(RcsCode::ConfigurationChange,
+           "the target joints are in another Status than the start (LIN/CIRC keep the configuration; use "
+           "PTP to change it)");
+  return false;
+}
+
+// Uniform slow-down until the joints can follow: the path is kept, every joint's velocity scales by 1/k,
+// acceleration by 1/k², jerk by 1/k³ — so one stretch by LimitUse::stretch() suffices up to sampling.
+std::optional<std::vector<IpoSample>> plan_cartesian(const Planning& p, const VecX& q_start,
+                                                     std::optional<CartesianMotion>& cart) {
+  auto geometry = cartesian_geometry(p, q_start);
+  if (!geometry) return std::nullopt;
+  CartesianMotion cm = std::move(*geometry);
+  const MotionSpeeds& sp = p.spec.speeds;
+  const Iso3 X1 = cm.pose(cm.duration());
   std::optional<WristInterpolation> wrist;
   if (sp.ori == OriMode::Joint) {
-    auto q_end = joint_mode_target(p, q_start, *X1);
+    auto q_end = joint_mode_target(p, q_start, X1);
     if (!q_end) return std::nullopt;
     // The wrist joints follow the orientation profile (or the path when the orientation does not change).
     const CartesianMotion* c = &cm;
@@ -212,12 +233,7 @@ std::optional<std::vector<IpoSample>> plan_cartesian(const Planning& p, const Ve
            text + format_text(": the whole motion is slowed to %.3g× speed (%.4g s instead of %.4g s)",
                               programmed / cm.duration(), cm.duration(), programmed));
   }
-  const int kept = sp.ori == OriMode::Joint ? 3 : 7;  // Status bits a LIN/CIRC must keep
-  const auto status = [&](const VecX& q) { return p.ik.status_bits(q).value_or(0) & kept; };
-  if (p.spec.target.q && status(*p.spec.target.q) != status(q_start))
-    return p.refuse(RcsCode::ConfigurationChange,
-                    "the target joints are in another Status than the start (LIN/CIRC keep the "
-                    "configuration; use PTP to change it)");
+  if (!keeps_configuration(p, q_start)) return std::nullopt;
   cart = std::move(cm);
   return samples;
 }
@@ -283,6 +299,16 @@ std::optional<PlannedMotion> PlannedMotion::plan(const RobotModel& model, const 
   if (!samples) return std::nullopt;
   m.samples_ = std::move(*samples);
   return m;
+}
+
+std::optional<CartesianMotion> PlannedMotion::geometry(const RobotModel& model, const InverseKinematics& ik,
+                                                       const MotionSpec& spec, int index, const VecX& q_start,
+                                                       const PlannerSettings& settings,
+                                                       std::vector<RcsMessage>& messages) {
+  const Planning p{model, ik, spec, index, settings, messages, 1.0};
+  auto cm = cartesian_geometry(p, q_start);
+  if (!cm || !keeps_configuration(p, q_start)) return std::nullopt;
+  return cm;
 }
 
 double PlannedMotion::axis_fraction(int k, bool left) const {

@@ -38,6 +38,13 @@ class PlannedMotion {
                                            const PlannerSettings& settings, std::vector<RcsMessage>& messages,
                                            bool in_blend = false);
 
+  // A LIN/CIRC's geometry alone, with the checks that need no sample (target reachable and in the start's
+  // Status, a well-formed circle): the look-ahead (lookahead_chain.hpp) samples it cycle by cycle.
+  static std::optional<CartesianMotion> geometry(const RobotModel& model, const InverseKinematics& ik,
+                                                 const MotionSpec& spec, int index, const VecX& q_start,
+                                                 const PlannerSettings& settings,
+                                                 std::vector<RcsMessage>& messages);
+
   const MotionSpec& spec() const { return spec_; }
   int index() const { return index_; }
   int cycles() const { return static_cast<int>(samples_.size()) - 1; }

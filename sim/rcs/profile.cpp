@@ -74,6 +74,19 @@ void Profile::stretch_to(double duration) {
   }
 }
 
+double Profile::next_zero_acceleration(double t) const {
+  constexpr double kZero = 1e-12;  // [m/s²]: the pieces' own zeros are exact, this absorbs round-off
+  double start = 0;
+  for (int k = 0; k < count_; ++k) {
+    const Piece& q = pieces_[k];
+    const bool zero_at_start = std::fabs(q.a0) <= kZero;
+    if (zero_at_start && t <= start * scale_) return start * scale_;
+    if (zero_at_start && q.jerk == 0 && t < (start + q.duration) * scale_) return t;  // inside a cruise
+    start += q.duration;
+  }
+  return std::max(t, duration());
+}
+
 MotionSample Profile::sample(double t) const {
   if (count_ == 0) return {0, sign_ * v_end_, sign_ * a_end_, 0};  // zero length: equal boundary states
   MotionSample s;

@@ -94,6 +94,9 @@ class Profile {
   // one. A no-op unless rests_at_ends(): time scaling would change non-zero boundary speeds and
   // accelerations (re-plan with between() instead).
   void stretch_to(double duration);
+  // The earliest time ≥ t at which the acceleration is 0 (a cruise, the start of a velocity change, the
+  // end): where a look-ahead may hand over to a new plan that starts with a = 0.
+  double next_zero_acceleration(double t) const;
   // State at time t ∈ [0, duration()] (clamped outside).
   MotionSample sample(double t) const;
 

@@ -162,11 +162,13 @@ Program read_program(const JsonNode& root, const RobotModel& model) {
       start.fail(model.joint_names[i] + " is outside its position limits");
   if (auto s = root.find("settings")) {
     s->only_keys({"ipo_cycle_s", "override_pct", "acc_override_pct", "strict", "max_motion_cycles",
-                  "max_queued_cycles"});
+                  "max_queued_cycles", "lookahead_depth"});
     if (auto v = s->find("ipo_cycle_s")) p.settings.ipo_cycle = v->number();
     if (auto v = s->find("override_pct")) p.settings.override_speed = v->number() / 100;
     if (auto v = s->find("acc_override_pct")) p.settings.override_acc = v->number() / 100;
     if (auto v = s->find("strict")) p.settings.strict = v->boolean();
+    if (auto v = s->find("lookahead_depth"))
+      p.settings.lookahead_depth = static_cast<int>(v->integer(0, PlannerSettings::kMaxLookaheadDepth));
     for (const auto& [key, field] : {std::pair{"max_motion_cycles", &PlannerSettings::max_motion_cycles},
                                      std::pair{"max_queued_cycles", &PlannerSettings::max_queued_cycles}})
       if (auto v = s->find(key))

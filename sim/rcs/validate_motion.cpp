@@ -113,6 +113,10 @@ Problem validate_settings(const PlannerSettings& s) {
     if (v < 1 || v > R::budget_max)
       return FieldProblem{
           field, "must be in [1, " + std::to_string(R::budget_max) + "] (got " + std::to_string(v) + ")"};
+  if (s.lookahead_depth < 0 || s.lookahead_depth > PlannerSettings::kMaxLookaheadDepth)
+    return FieldProblem{"lookahead_depth", "must be in [0, " +
+                                               std::to_string(PlannerSettings::kMaxLookaheadDepth) +
+                                               "] (got " + std::to_string(s.lookahead_depth) + ")"};
   if (s.max_queued_cycles < s.max_motion_cycles)
     return FieldProblem{"max_queued_cycles",
                         "must be ≥ max_motion_cycles (" + std::to_string(s.max_motion_cycles) + ")"};

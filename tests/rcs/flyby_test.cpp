@@ -162,6 +162,7 @@ TEST_F(FlybyTest, TheShippedProgramsAreFasterWithFlyByThanWithExactStops) {
 }
 
 TEST_F(FlybyTest, ZoneLargerThanHalfASegmentFallsBackToAnExactStop) {
+  settings.lookahead_depth = 0;  // the superposition fly-by (the look-ahead shrinks the zone instead)
   const Iso3 A = shifted(Vec3(0, 0.03, 0)), B = shifted(Vec3(-0.1, 0.03, 0));
   const PlanResult r = run({lin(A, Approx::distance(0.02)), lin(B)});  // 20 mm zone on a 30 mm line
   ASSERT_TRUE(r.ok);
@@ -192,6 +193,7 @@ TEST_F(FlybyTest, VelocityFlybyOnAVeryShortLineIsNotPossible) {
 }
 
 TEST_F(FlybyTest, NeedsTheNextMotionBeforeTheBlend) {
+  settings.lookahead_depth = 0;  // the superposition fly-by; lookahead_chain_test.cpp has the look-ahead's
   Interpolator ip(m, settings, q0);
   ASSERT_TRUE(ip.add(lin(shifted(Vec3(0, 0.15, 0)), Approx::distance(0.02))));
   IpoSample s;

@@ -1,0 +1,65 @@
+#pragma once
+// The blend contour of a look-ahead fly-by (issue #13): between curve A (ending at the corner P) and curve B
+// (starting at P), from A's point at distance d before P to B's point at distance d after it, by spatial
+// superposition — the geometric counterpart of blend.hpp's superposition in time. With σ ∈ [0, 2d] and a
+// symmetric weight W(σ) rising from 0 to 1 (W(2d − σ) = 1 − W(σ), W' = 0 at both ends):
+//   x(σ) = A(L_A − d + g_A(σ)) + B(g_B(σ)) − P,   g_A' = 1 − W,   g_B' = W,   g_A(2d) = g_B(2d) = d
+// so x' = (1 − W)·t_A + W·t_B and x'' = W'·(t_B − t_A) + (1 − W)²·κ_A + W²·κ_B. Properties:
+//   - position, tangent and curvature match A at the entry and B at the exit (G2: the command stays C2);
+//   - collinear curves give the straight line itself, at unit speed in σ (no slow-down, exact length);
+//   - |x − P| ≤ (d − g_A) + g_B ≤ d, since g_B ≤ g_A for a symmetric weight: the contour stays inside
+//     the zone of radius d (C_DIS);
+//   - A and B are only evaluated on themselves (no extrapolation past an end);
+//   - the orientation is composed the same way: R = R_A(L_A − d + g_A)·R_P⁻¹·R_B(g_B).
+// The weight is chosen so that between two lines the contour is a clothoid pair (curvature rising linearly
+// along the path to the middle, then falling): of all G2 contours turning by φ over a length L it has the
+// smallest largest |dκ/ds| (4φ/L²), which sets the normal jerk v³·|dκ/ds| at a corner (blend_curve.cpp).
+// A curvature-continuous contour into an arc must overshoot the arc's curvature somewhere (it starts lower
+// and has to end on the arc at the same place); the tests measure by how much. The contour is
+// reparametrised by arc length (a Gauss–Legendre table, Newton on the inverse).
+#include <vector>
+
+#include "sim/rcs/path_curve.hpp"
+
+namespace rds {
+
+class BlendCurve {
+ public:
+  // d > 0, d ≤ A.length() and d ≤ B.length(); A's end equals B's start. Refuses a reversal (the tangents
+  // opposed within 1°: the contour would need unbounded curvature) with a false from valid().
+  BlendCurve(const PathCurve& A, const PathCurve& B, double d);
+
+  bool valid() const { return valid_; }
+  double zone() const { return d_; }                 // d [m]
+  double length() const { return table_s_.back(); }  // arc length of the contour [m]
+  // Largest curvature κ [1/m] and |dκ/ds| [1/m²] over the arc-length range [lo, hi] of the contour (on a
+  // grid of 2·128 intervals, the grid points around the range included): at path speed v the normal
+  // acceleration is v²·κ and the normal jerk v³·|dκ/ds|.
+  double curvature_max(double lo = 0, double hi = 1e300) const;
+  double curvature_rate_max(double lo = 0, double hi = 1e300) const;
+  double deflection() const { return deflection_; }  // angle between the tangents at P [rad]
+
+  PathPoint at(double s) const;  // s ∈ [0, length()] by arc length (clamped)
+  Quat orientation(double s) const;
+
+ private:
+  struct Parts {  // at one σ: W, dW/dσ, g_A, g_B and the points of A and B they give
+    double W, dW, g_A, g_B;
+    PathPoint a, b;
+  };
+  void make_weight();
+  Parts parts(double sigma) const;
+  double speed(double sigma) const;  // |dx/dσ|
+  double length_between(double lo, double hi) const;
+  double sigma_of(double s) const;
+  PathCurve A_, B_;
+  double grid_max(const std::vector<double>& values, double lo, double hi) const;
+  double d_ = 0, deflection_ = 0;
+  std::vector<double> kappa_, dkappa_;  // κ at s_k = k·length/(2·128); |dκ/ds| between s_k and s_k+1
+  bool valid_ = true;
+  Quat R_P_inv_;
+  std::vector<double> table_s_;                       // arc length at σ_k = k·2d/N
+  std::vector<double> w_sigma_, w_, w_rate_, w_int_;  // the weight table: σ, W, dW/dσ, ∫W dσ
+};
+
+}  // namespace rds

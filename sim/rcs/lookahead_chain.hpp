@@ -1,0 +1,112 @@
+#pragma once
+// The look-ahead of the RCS interpolator (issue #13) for the smooth planner: consecutive LIN/CIRC motions
+// flown through with C_DIS form a chain — one geometric path (the motions' curves, trimmed, joined by
+// curvature-continuous blend contours, blend_curve.hpp) with one path-speed profile along it
+// (lookahead.hpp). The speed is only lowered where the path or the axes need it: a blend's curvature
+// (v²·κ ≤ acc_cp, v³·|dκ/ds| ≤ jerk_cp), an arc (v ≤ √(acc_cp·R)), the orientation speed, or the axes'
+// velocity and acceleration along the path (probed by IK when a motion is added). A straight chain moves
+// like one motion.
+//
+// Receding horizon: the robot never goes faster than it could stop within the motions known ahead, at most
+// `lookahead_depth` of them (KUKA's advance run); next() answers NeedMoreData while fewer are known and the
+// chain is open. When the window changes (a motion added, the next motion begun, the chain closed) the
+// plan is replaced at the next instant where its acceleration is 0 (the new plan starts from that speed with
+// a = 0, so the command stays C2); until then the old plan, which stops inside the old window, holds.
+//
+// Samples are made one IPO cycle at a time (IK at the cycle), not when a motion is added. The chain ends at
+// rest exactly at the end of its last motion; that instant is generally between two IPO cycles, and the
+// sample at the next cycle is the end point at rest.
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/rcs/blend_curve.hpp"
+#include "sim/rcs/cartesian_sampler.hpp"
+#include "sim/rcs/interpolator_types.hpp"
+#include "sim/rcs/lookahead.hpp"
+#include "sim/rcs/motion_spec.hpp"
+
+namespace rds {
+
+class LookaheadChain {
+ public:
+  // A chain starts at rest at q_start, on IPO cycle c0 of the program clock.
+  LookaheadChain(const RobotModel& model, const InverseKinematics& ik, const PlannerSettings& settings,
+                 const VecX& q_start, long c0);
+
+  // Can `spec` start a chain (smooth LIN/CIRC with C_DIS, look-ahead on) / continue one (smooth LIN/CIRC)?
+  static bool starts(const MotionSpec& spec, const PlannerSettings& settings);
+  static bool continues(const MotionSpec& spec);
+
+  // NotHere: the motion cannot join (zero path length), or it meets a one-motion chain at a sharp corner
+  // (the interpolator then plans both motions whole and blends them by superposition).
+  enum class Added { Yes, Refused, NotHere };
+  // Adds motion `spec` (1-based `index`) at the end of the chain; its timing goes to timing[slot] as it
+  // runs. A motion without C_DIS closes the chain.
+  Added add(const MotionSpec& spec, int index, std::vector<RcsMessage>& messages,
+            std::vector<MotionTiming>& timing);
+  // Closes the chain: its last motion ends in an exact stop.
+  void close();
+  bool closed() const { return closed_; }
+  bool done() const { return done_; }
+  // The sample of the next IPO cycle (cycle() + 1 afterwards): Ok, Final (the chain's last sample, at rest)
+  // or NeedMoreData (no sample: the look-ahead window is not filled).
+  IpoStatus next(IpoSample& out, std::vector<RcsMessage>& messages, std::vector<MotionTiming>& timing);
+  long cycle() const { return cycle_; }
+  int last_index() const { return motions_.empty() ? 0 : motions_.back().index; }
+  const MotionSpec& last_spec() const { return motions_.back().spec; }
+  const VecX& q_start() const { return q_start_; }
+  // One open motion and no sample made: the chain can be undone and its motion planned another way.
+  bool dissolvable() const { return motions_.size() == 1 && !closed_ && cycle_ == c0_; }
+  std::string last_name() const;                // "motion 3 (LIN)"
+  const VecX& q_end() const { return q_end_; }  // the last motion's end joints [rad]
+
+ private:
+  struct Motion {
+    MotionSpec spec;
+    int index = 0, slot = 0;  // 1-based program index; its entry in the timing list
+    PathCurve curve;
+    double v_max = 0;              // programmed path speed × override [m/s]
+    ProfileLimits path;            // the path's a and j on this motion (v unused)
+    double zone_in = 0, zone = 0;  // blend distances at its start and end [m] (0: none)
+    double peak = 0;               // the path speed it reached [m/s]
+  };
+  struct Piece {
+    int motion = 0;             // a body: its motion; a blend: the motion before it
+    int blend = -1;             // index into blends_; -1: the body of `motion`
+    double s0 = 0, length = 0;  // along the chain [m]
+    double v_max = 0;
+    double offset = 0;  // a blend part: where it starts along the contour [m]
+  };
+  struct Span {  // a plan in force from t0 [s, program clock], starting at chain position s0
+    ChainPlan plan;
+    double t0 = 0, s0 = 0;
+  };
+  struct Probe;
+  static Probe probe(const RobotModel& model, const InverseKinematics& ik,
+                     const std::function<Iso3(double s)>& pose, double length, const VecX& seed);
+  double body_end(int k) const;  // where motion k's body ends along its curve (provisional while open)
+  double window_end() const;     // chain position the current plan stops at
+  const Piece& piece_at(double s) const;
+  Iso3 pose_at(double s) const;
+  MotionSample path_at(double t) const;  // s, v, a along the chain at program time t
+  int motion_at(double s) const;         // the motion a sample at s belongs to (the next one in a blend)
+  void replan(double t_star, std::vector<RcsMessage>& messages);
+  void finish_motion(int k, std::vector<RcsMessage>& messages, std::vector<MotionTiming>& timing, double t);
+
+  const RobotModel& model_;
+  const InverseKinematics& ik_;
+  PlannerSettings settings_;
+  std::vector<Motion> motions_;
+  std::vector<Piece> pieces_;  // body 0, blend 0, body 1, ... (a stop junction has no blend piece)
+  std::vector<BlendCurve> blends_;
+  std::vector<Span> spans_;  // the plan in force and the one before it (the sampler's differences reach back)
+  CartesianSampler sampler_;
+  VecX q_start_, q_end_;
+  long c0_ = 0, cycle_ = 0;
+  int cur_ = 0;  // motion being run
+  bool closed_ = false, dirty_ = true, done_ = false;
+};
+
+}  // namespace rds
