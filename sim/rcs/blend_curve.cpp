@@ -27,6 +27,7 @@ BlendCurve::BlendCurve(const PathCurve& A, const PathCurve& B, double d) : A_(A)
   deflection_ = std::acos(std::clamp(tA.dot(tB), -1.0, 1.0));
   valid_ = d > 0 && deflection_ < kPi - kDegToRad;
   R_P_inv_ = A.orientation_end().conjugate();
+  P_ = A.end();
   table_s_.assign(kTable + 1, 0.0);
   if (!valid_) return;
   make_weight();
@@ -149,7 +150,7 @@ PathPoint BlendCurve::at(double s) const {
   const Vec3 x2 = p.dW * (p.b.t - p.a.t) + (1 - p.W) * (1 - p.W) * p.a.kappa + p.W * p.W * p.b.kappa;
   const double v = x1.norm();
   const Vec3 t = x1 / v;
-  return {p.a.x + p.b.x - A_.end(), t, (x2 - x2.dot(t) * t) / (v * v)};
+  return {p.a.x + p.b.x - P_, t, (x2 - x2.dot(t) * t) / (v * v)};
 }
 
 Quat BlendCurve::orientation(double s) const {

@@ -58,7 +58,8 @@ class BlendCurve {
   std::vector<double> kappa_, dkappa_;  // κ at s_k = k·length/(2·128); |dκ/ds| between s_k and s_k+1
   bool valid_ = true;
   Quat R_P_inv_;
-  std::vector<double> table_s_;                       // arc length at σ_k = k·2d/N
+  Vec3 P_ = Vec3::Zero();        // the corner (A's end), evaluated once: at() runs every IPO cycle
+  std::vector<double> table_s_;  // arc length at σ_k = k·2d/N
   std::vector<double> w_sigma_, w_, w_rate_, w_int_;  // the weight table: σ, W, dW/dσ, ∫W dσ
 };
 
