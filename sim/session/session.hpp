@@ -143,7 +143,7 @@ class Session {
   bool settled();  // in position, or given up after settle_timeout_s (warning 106), for the current stop
   bool read_rcs_data(const std::string& id, RcsParameter& out) const;  // false: no such parameter
   RrsStatus modify_cycle(const std::string& id, double value);
-  RrsStatus modify_budget(const std::string& id, double value);
+  RrsStatus modify_planner_count(const std::string& id, double value);
   RrsStatus set_in_range(const char* service, double x, double lo, double hi, const char* unit,
                          double& field);
   RrsStatus set_joint_fractions(const char* service, const VecX& fractions, VecX MotionSpeeds::*each);

@@ -54,7 +54,8 @@ std::vector<std::string> Session::rcs_parameter_ids() const {
                                   "position_cycle_s",
                                   "speed_cycle_s",
                                   "max_motion_cycles",
-                                  "max_queued_cycles"};
+                                  "max_queued_cycles",
+                                  "lookahead_depth"};
   for (const std::string& axis : model_->joint_names)
     for (const char* p : {".K_PP", ".K_P", ".K_I", ".q_min_rad", ".q_max_rad", ".qd_max_rad_s",
                           ".qdd_max_rad_s2", ".gear_ratio", ".motor_torque_max_Nm"})
@@ -88,6 +89,8 @@ bool Session::read_rcs_data(const std::string& id, RcsParameter& out) const {
     out.contents = std::to_string(options_.planner.max_motion_cycles), out.writable = true;
   else if (id == "max_queued_cycles")
     out.contents = std::to_string(options_.planner.max_queued_cycles), out.writable = true;
+  else if (id == "lookahead_depth")
+    out.contents = std::to_string(options_.planner.lookahead_depth), out.writable = true;
   else {
     const size_t dot = id.find('.');
     const auto axis = std::find(m.joint_names.begin(), m.joint_names.end(), id.substr(0, dot));
@@ -152,13 +155,20 @@ RrsStatus Session::modify_cycle(const std::string& id, double v) {
   return RrsStatus::Ok;
 }
 
-// The planner's budgets (PlannerSettings), whole numbers, checked as a program's settings are.
-RrsStatus Session::modify_budget(const std::string& id, double v) {
+// The planner's whole-number settings (PlannerSettings): the budgets and the look-ahead depth, checked as a
+// program's settings are.
+RrsStatus Session::modify_planner_count(const std::string& id, double v) {
   PlannerSettings next = options_.planner;
-  if (!(v >= 1 && v <= static_cast<double>(SpeedRanges::budget_max) && v == std::floor(v)))
-    return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: \"" + id + "\" must be a whole number in [1, " +
-                                                std::to_string(SpeedRanges::budget_max) + "]");
-  (id == "max_motion_cycles" ? next.max_motion_cycles : next.max_queued_cycles) = static_cast<long>(v);
+  const bool depth = id == "lookahead_depth";
+  const long lo = depth ? 0 : 1;
+  const long hi = depth ? PlannerSettings::kMaxLookaheadDepth : static_cast<long>(SpeedRanges::budget_max);
+  if (!(v >= static_cast<double>(lo) && v <= static_cast<double>(hi) && v == std::floor(v)))
+    return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: \"" + id + "\" must be a whole number in [" +
+                                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  if (depth)
+    next.lookahead_depth = static_cast<int>(v);
+  else
+    (id == "max_motion_cycles" ? next.max_motion_cycles : next.max_queued_cycles) = static_cast<long>(v);
   if (auto bad = validate_settings(next))
     return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: " + bad->text());
   options_.planner = next;
@@ -181,7 +191,8 @@ RrsStatus Session::modify_rcs_data(const std::string& id, const std::string& con
   if (id == "ipo_cycle_s") return set_interpolation_time(v);
   if (id == "override_speed") return set_override_speed(v);
   if (auto bad = wrong_state("MODIFY_RCS_DATA", Needs::Idle)) return *bad;
-  if (id == "max_motion_cycles" || id == "max_queued_cycles") return modify_budget(id, v);
+  if (id == "max_motion_cycles" || id == "max_queued_cycles" || id == "lookahead_depth")
+    return modify_planner_count(id, v);
   if (id == "substep_s" || id == "position_cycle_s" || id == "speed_cycle_s") return modify_cycle(id, v);
   if (!(v > 0 && v <= MachineBounds::gain))
     return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: \"" + id + "\" must be in (0, " +

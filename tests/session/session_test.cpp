@@ -419,6 +419,92 @@ TEST_F(SessionTest, StopContinueAndCancelKeepThePath) {
   EXPECT_LT((out.X_cmd.translation() - shifted(Vec3(0, 0.05, 0)).translation()).norm(), 1e-9);
 }
 
+TEST_F(SessionTest, ALookaheadChainStopsAndGoesOnMidBlendOnItsContour) {
+  // Three LINs with C_DIS 20 mm, a 30° turn at P2, look-ahead depth 1 set as RCS data: GET_NEXT_STEP waits
+  // for the window, the steps are the planned ones, and STOP_MOTION inside the corner's blend stops on the
+  // contour, CONTINUE goes on along it to the exact stop at P3; CANCEL mid-blend stops on it for good.
+  const double zone = 0.02, turn = 30 * kDegToRad;
+  const Iso3 P1 = shifted(Vec3(0, 0.08, 0)), P2 = shifted(Vec3(0, 0.16, 0));
+  const Iso3 P3 = shifted(Vec3(-0.12 * std::sin(turn), 0.16 + 0.12 * std::cos(turn), 0));
+  MotionSpec l1 = lin(P1, Approx::distance(zone)), l2 = lin(P2, Approx::distance(zone)), l3 = lin(P3);
+  for (MotionSpec* l : {&l1, &l2, &l3}) l->speeds.vel_cp = 0.3, l->speeds.planner = ProfileKind::Smooth;
+  Program p;
+  p.q_start = q0;
+  p.settings.lookahead_depth = 1;
+  p.motions = {l1, l2, l3};
+  const PlanResult planned = plan_program(m, p);
+  ASSERT_TRUE(planned.ok);
+  ASSERT_TRUE(planned.timing[1].flyby);
+  // The planned contour at the corner: samples inside the zone and off both lines.
+  const Vec3 c = P2.translation(), a_dir = Vec3::UnitY(), b_dir = (P3.translation() - c).normalized();
+  auto off_lines = [&](const Vec3& x) {
+    const Vec3 e = x - c;
+    return std::min((e - e.dot(a_dir) * a_dir).norm(), (e - e.dot(b_dir) * b_dir).norm());
+  };
+  auto off_plan = [&](const Vec3& x) {  // distance to the polyline of the planned samples [m]
+    double d = 1e9;
+    for (size_t k = 1; k < planned.samples.size(); ++k) {
+      const Vec3 a = planned.samples[k - 1].X_WT.translation(), b = planned.samples[k].X_WT.translation();
+      const double u =
+          (b - a).squaredNorm() > 0 ? std::clamp((x - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0) : 0;
+      d = std::min(d, (a + u * (b - a) - x).norm());
+    }
+    return d;
+  };
+  size_t mid = 0;  // the first planned sample well inside the blend
+  for (size_t k = 0; k < planned.samples.size() && !mid; ++k)
+    if (off_lines(planned.samples[k].X_WT.translation()) > 2e-4) mid = k;
+  ASSERT_GT(mid, 0u);
+
+  for (const bool cancel : {false, true}) {
+    auto s = open("none");
+    ASSERT_TRUE(s);
+    ASSERT_EQ(s->modify_rcs_data("lookahead_depth", "1"), RrsStatus::Ok);
+    EXPECT_EQ(s->modify_rcs_data("lookahead_depth", "6"), RrsStatus::InvalidArgument);
+    Session::RcsParameter depth;
+    ASSERT_EQ(s->get_rcs_data("lookahead_depth", depth), RrsStatus::Ok);
+    EXPECT_EQ(depth.contents, "1");
+    ASSERT_EQ(s->set_initial_position(q0), RrsStatus::Ok);
+    ASSERT_EQ(s->set_next_target(l1), RrsStatus::Ok);
+    StepOutput out;
+    EXPECT_EQ(s->get_next_step(out), RrsStatus::NeedMoreData);  // one motion known, the window needs two
+    ASSERT_EQ(s->set_next_target(l2), RrsStatus::Ok);
+    ASSERT_EQ(s->set_next_target(l3), RrsStatus::Ok);
+    std::vector<StepOutput> outs;
+    for (size_t k = 1; k <= mid; ++k) {
+      ASSERT_EQ(s->get_next_step(out), RrsStatus::Ok);
+      EXPECT_LT((out.q_cmd - planned.samples[k].q).cwiseAbs().maxCoeff(), 1e-12) << k;  // as planned
+    }
+    ASSERT_EQ(cancel ? s->cancel_motion() : s->stop_motion(), RrsStatus::Ok);
+    RrsStatus st = RrsStatus::Ok;
+    for (int k = 0; k < 60 && st == RrsStatus::Ok; ++k) {
+      st = s->get_next_step(out);
+      outs.push_back(out);
+    }
+    const Vec3 rest = out.X_cmd.translation();
+    EXPECT_LT((rest - c).norm(), zone) << "stopped outside the corner's zone";
+    EXPECT_GT(off_lines(rest), 2e-4) << "stopped on a line, not in the blend";
+    if (cancel) {
+      EXPECT_EQ(st, RrsStatus::FinalStep);  // the rest is forgotten
+    } else {
+      ASSERT_EQ(s->get_next_step(out), RrsStatus::Ok);
+      EXPECT_EQ(out.X_cmd.translation(), rest);  // standing
+      ASSERT_EQ(s->continue_motion(), RrsStatus::Ok);
+      while ((st = s->get_next_step(out)) == RrsStatus::Ok) outs.push_back(out);
+      EXPECT_EQ(st, RrsStatus::FinalStep);
+      EXPECT_LT((out.X_cmd.translation() - P3.translation()).norm(), 1e-9);
+    }
+    // On the planned contour throughout (the player's quintic between two samples: within their chord's
+    // sagitta, (3.6 mm)²/(8·8 mm) ≈ 0.2 mm at the contour's tightest), within the joint speed limits.
+    for (size_t k = 0; k < outs.size(); ++k) {
+      EXPECT_LT(off_plan(outs[k].X_cmd.translation()), 2e-4) << k;
+      if (k == 0) continue;
+      for (int i = 0; i < 6; ++i)
+        EXPECT_LE(std::fabs(outs[k].q_cmd[i] - outs[k - 1].q_cmd[i]) / 0.012, m->limits[i].qd_max * 1.001);
+    }
+  }
+}
+
 TEST_F(SessionTest, TheSimulatedArmStopsOnThePathAndGoesOn) {
   auto s = open("ode", true);
   ASSERT_TRUE(s);
