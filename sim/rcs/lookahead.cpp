@@ -1,12 +1,13 @@
 // Look-ahead, the 1-D junction-speed planner along a chain of path segments (lookahead.hpp).
 //
 // Breakpoints. A junction where the speed may have to be lower than on either side (a junction limit below
-// the segments' v_max) or where v_max changes is a breakpoint; the segments between two breakpoints form a
-// group planned as ONE profile over their summed length under the group's v_max, so a straight chain moves
-// exactly like one motion (its acceleration does not pass 0 at interior junctions). Groups join with a = 0:
-// at a binding junction limit the speed has a local minimum, where a C1 speed has a = 0; at a binding v_max
-// change the speed is at the lower side's limit, the end or start of a cruise there (accelerating through
-// the step would mean leaving that limit before it: a = 0 is the natural join, not a proven optimum).
+// the segments' v_max) or where v_max or the acceleration or jerk limit changes is a breakpoint; the segments
+// between two breakpoints form a group planned as ONE profile over their summed length under the group's
+// v_max, so a straight chain moves exactly like one motion (its acceleration does not pass 0 at interior
+// junctions). Groups join with a = 0: at a binding junction limit the speed has a local minimum, where a C1
+// speed has a = 0; at a binding v_max change the speed is at the lower side's limit, the end or start of a
+// cruise there (accelerating through the step would mean leaving that limit before it: a = 0 is the natural
+// join, not a proven optimum).
 //
 // Breakpoint speeds, the classic two passes over the breakpoints: each is capped by its limit (junction
 // limit and both groups' v_max); backward from rest at the end, v_b ≤ max_entry_speed over the following
@@ -25,8 +26,9 @@
 // kept (at a = 0 below its limit: feasible, not time-optimal). Change to the brief: a group merged across a
 // v_max change needs one profile limit, and neither choice is always right (the larger one is fast but may
 // overrun the slower segment; the smaller one is safe but slows the faster segment), so both are tried and
-// the faster feasible one is kept. Every merge removes a breakpoint and every refusal marks one kept, so the
-// loop ends after at most two plans per breakpoint.
+// the faster feasible one is kept. A merged group keeps the lower acceleration and jerk limit of the two
+// (safe on both; the merge is refused when that makes the chain slower). Every merge removes a breakpoint and
+// every refusal marks one kept, so the loop ends after at most two plans per breakpoint.
 //
 // A v_start from which the chain cannot stop in time is an error: a profile from it would break a limit.
 #include "sim/rcs/lookahead.hpp"
@@ -53,7 +55,8 @@ struct Chain {
   ProfileLimits lim;      // a, j of the path
   std::vector<double> s;  // (nseg + 1) where each segment starts along the chain; s.back() = length
 
-  ProfileLimits limits(double v_max) const { return {v_max, lim.a, lim.j}; }
+  double a(int k) const { return seg[k].a_max > 0 ? std::min(seg[k].a_max, lim.a) : lim.a; }
+  double j(int k) const { return seg[k].j_max > 0 ? std::min(seg[k].j_max, lim.j) : lim.j; }
 };
 
 Chain make_chain(ProfileKind kind, const std::vector<ChainSegment>& seg, const std::vector<double>& jl,
@@ -65,23 +68,26 @@ Chain make_chain(ProfileKind kind, const std::vector<ChainSegment>& seg, const s
 
 struct Group {
   int first = 0, last = 0;
-  double v_max = 0;
+  double v_max = 0, a = 0, j = 0;
+  ProfileLimits limits() const { return {v_max, a, j}; }
 };
 
 double length(const Chain& c, const Group& g) {
   return c.s[g.last + 1] - c.s[g.first];
 }
 
-// Junction k (between segments k and k+1) where the speed may have to drop below both sides' limit.
+// Junction k (between segments k and k+1) where the speed may have to drop below both sides' limit, or the
+// profile's limits change.
 bool may_drop(const Chain& c, int k) {
-  return c.seg[k].v_max != c.seg[k + 1].v_max || c.jl[k] < c.seg[k].v_max;
+  return c.seg[k].v_max != c.seg[k + 1].v_max || c.jl[k] < c.seg[k].v_max || c.a(k) != c.a(k + 1) ||
+         c.j(k) != c.j(k + 1);
 }
 
 std::vector<Group> initial_groups(const Chain& c) {
-  std::vector<Group> gs{{0, 0, c.seg[0].v_max}};
+  std::vector<Group> gs{{0, 0, c.seg[0].v_max, c.a(0), c.j(0)}};
   for (int k = 1; k < static_cast<int>(c.seg.size()); ++k) {
     if (may_drop(c, k - 1))
-      gs.push_back({k, k, c.seg[k].v_max});
+      gs.push_back({k, k, c.seg[k].v_max, c.a(k), c.j(k)});
     else
       gs.back().last = k;
   }
@@ -108,7 +114,7 @@ Speeds caps(const Chain& c, const std::vector<Group>& gs) {
 double backward_pass(const Chain& c, const std::vector<Group>& gs, Speeds& sp) {
   const size_t m = gs.size();
   auto entry = [&](size_t g) {
-    return Profile::max_entry_speed(c.kind, length(c, gs[g]), sp.v[g + 1], c.limits(gs[g].v_max));
+    return Profile::max_entry_speed(c.kind, length(c, gs[g]), sp.v[g + 1], gs[g].limits());
   };
   for (size_t b = m - 1; b >= 1; --b) sp.v[b] = std::min(sp.v[b], entry(b));
   return entry(0);
@@ -118,15 +124,14 @@ double backward_pass(const Chain& c, const std::vector<Group>& gs, Speeds& sp) {
 void forward_pass(const Chain& c, const std::vector<Group>& gs, Speeds& sp) {
   for (size_t b = 1; b < gs.size(); ++b) {
     const BoundaryState from{sp.v[b - 1], 0};
-    const double reach =
-        Profile::reachable_speed(c.kind, length(c, gs[b - 1]), from, c.limits(gs[b - 1].v_max));
+    const double reach = Profile::reachable_speed(c.kind, length(c, gs[b - 1]), from, gs[b - 1].limits());
     sp.v[b] = std::min(sp.v[b], reach);
   }
 }
 
 Expected<Profile> group_profile(const Chain& c, const Group& g, double v_in, double v_out) {
-  if (v_in == 0 && v_out == 0) return Profile::rest_to_rest(c.kind, length(c, g), c.limits(g.v_max));
-  return Profile::between(c.kind, length(c, g), {v_in, 0}, {v_out, 0}, c.limits(g.v_max));
+  if (v_in == 0 && v_out == 0) return Profile::rest_to_rest(c.kind, length(c, g), g.limits());
+  return Profile::between(c.kind, length(c, g), {v_in, 0}, {v_out, 0}, g.limits());
 }
 
 // The time at which the profile has covered s (its position is non-decreasing): bisection to adjacent
@@ -201,7 +206,8 @@ Expected<Attempt> build(const Chain& c, const std::vector<Group>& gs) {
     if (!p)
       return Error{"look-ahead: segments " + std::to_string(gs[g].first) + ".." + std::to_string(gs[g].last) +
                    ": " + p.error()};
-    ChainGroup cg{gs[g].first, gs[g].last, gs[g].v_max, c.s[gs[g].first], t0, std::move(p).value()};
+    ChainGroup cg{gs[g].first, gs[g].last,       gs[g].v_max, gs[g].a,
+                  gs[g].j,     c.s[gs[g].first], t0,          std::move(p).value()};
     if (!keeps_limits(c, cg, plan.junction_v)) return Error{"look-ahead: a merged profile breaks a limit"};
     if (g > 0) plan.junction_v[gs[g].first - 1] = sp.v[g];
     t0 += cg.profile.duration();
@@ -214,7 +220,8 @@ Expected<Attempt> build(const Chain& c, const std::vector<Group>& gs) {
 
 std::vector<Group> merged(const std::vector<Group>& gs, size_t b, double v_max) {
   std::vector<Group> out(gs.begin(), gs.begin() + static_cast<long>(b) - 1);
-  out.push_back({gs[b - 1].first, gs[b].last, v_max});
+  out.push_back(
+      {gs[b - 1].first, gs[b].last, v_max, std::min(gs[b - 1].a, gs[b].a), std::min(gs[b - 1].j, gs[b].j)});
   out.insert(out.end(), gs.begin() + static_cast<long>(b) + 1, gs.end());
   return out;
 }
@@ -252,6 +259,10 @@ std::optional<std::string> validate(ProfileKind kind, const std::vector<ChainSeg
       return name + "length must be finite and > 0, got " + format_text("%.6g", seg[k].length);
     if (!(seg[k].v_max > 0) || !std::isfinite(seg[k].v_max))
       return name + "v_max must be finite and > 0, got " + format_text("%.6g", seg[k].v_max);
+    if (!(seg[k].a_max >= 0) || !std::isfinite(seg[k].a_max) || !(seg[k].j_max >= 0) ||
+        !std::isfinite(seg[k].j_max))
+      return name + "a_max and j_max must be finite and >= 0 (0: the chain's), got " +
+             format_text("%.6g", seg[k].a_max) + " and " + format_text("%.6g", seg[k].j_max);
   }
   for (size_t k = 0; k < jl.size(); ++k)
     if (!(jl[k] >= 0))

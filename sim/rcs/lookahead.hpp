@@ -19,14 +19,18 @@ namespace rds {
 struct ChainSegment {
   double length = 0;  // path length [m], > 0
   double v_max = 0;   // the segment's speed limit (programmed speed) [m/s], > 0
+  // The segment's own path acceleration [m/s²] and jerk [m/s³] limits where they are below the chain's
+  // (0: the chain's path_limits). A profile that spans several segments keeps the lowest of them.
+  double a_max = 0, j_max = 0;
 };
 
 // A run of segments planned as one profile over their summed length.
 struct ChainGroup {
-  int first = 0, last = 0;  // segment indices, inclusive
-  double v_max = 0;         // the profile's speed limit
-  double s0 = 0, t0 = 0;    // where [m] and when [s] along the chain the group starts
-  Profile profile;          // from (v, a = 0) at its start to (v, a = 0) at its end
+  int first = 0, last = 0;      // segment indices, inclusive
+  double v_max = 0;             // the profile's speed limit
+  double a_max = 0, j_max = 0;  // … and its acceleration and jerk limits
+  double s0 = 0, t0 = 0;        // where [m] and when [s] along the chain the group starts
+  Profile profile;              // from (v, a = 0) at its start to (v, a = 0) at its end
 };
 
 struct ChainPlan {
@@ -45,10 +49,11 @@ struct ChainPlan {
 
 // Plans the chain from the path speed v_start (a = 0) to rest at the end of the last segment.
 // junction_limit: (nsegments − 1) the speed limit at the junction of segment k and k+1 (≥ 0, +inf: none).
-// path_limits: a and j (Smooth) are the path's acceleration and jerk limits, the same on every segment; v is
-// not used (each segment has its v_max). Errors: invalid input, and a v_start from which the chain cannot
-// keep its limits and stop in time (then the best the robot can do is to brake as hard as the limits allow;
-// the interpolator avoids this by never going faster than max_start_speed of the window it knows).
+// path_limits: a and j (Smooth) are the path's acceleration and jerk limits, lowered on a segment by its
+// a_max / j_max; v is not used (each segment has its v_max). Errors: invalid input, and a v_start from which
+// the chain cannot keep its limits and stop in time (then the best the robot can do is to brake as hard as
+// the limits allow; the interpolator avoids this by never going faster than max_start_speed of the window it
+// knows).
 Expected<ChainPlan> plan_chain(ProfileKind kind, const std::vector<ChainSegment>& segments,
                                const std::vector<double>& junction_limit, double v_start,
                                const ProfileLimits& path_limits);

@@ -103,6 +103,7 @@ LookaheadChain::Added LookaheadChain::add(const MotionSpec& spec, int index,
 
   // The junction with the motion before: a blend contour, or a stop where the path reverses.
   std::optional<BlendCurve> blend;
+  ProfileLimits blend_path;  // the path's a and j on the blend (v unused)
   Bound through;  // the blend's speed limit from the programmed speeds, the orientation and the axes
   std::array<Bound, kBlendParts> parts;  // … and each part's from the curvature
   Bound slowest;
@@ -142,9 +143,10 @@ LookaheadChain::Added LookaheadChain::add(const MotionSpec& spec, int index,
         return Added::Refused;
       }
       through.cap(pb.v.v, pb.v.why);
-      m.path.a = std::min(m.path.a, pb.a), m.path.j = std::min(m.path.j, pb.j);
+      // The blend's path limits: both motions' and what the axes allow on the contour.
+      blend_path = {0, std::min({A.path.a, m.path.a, pb.a}), std::min({A.path.j, m.path.j, pb.j})};
       // The curvature is low near the contour's ends and peaks inside: each part gets its own limit.
-      const double a = std::min(A.path.a, m.path.a), j = std::min(A.path.j, m.path.j);
+      const double a = blend_path.a, j = blend_path.j;
       for (int i = 0; i < kBlendParts; ++i) {
         Bound& part = parts[i];
         part = through;
@@ -164,7 +166,9 @@ LookaheadChain::Added LookaheadChain::add(const MotionSpec& spec, int index,
   // (it lets the Cartesian acceleration and jerk add up over the blend, this contour does not).
   // Inside a longer chain the contour at a sharp corner is planned as parts of constant speed limit, each
   // joined at a = 0, which can take longer than stopping: an exact stop there instead (said so).
-  const double v_both = motions_.empty() ? 0.0 : std::min(motions_.back().v_max, m.v_max);
+  // Sharp against what the motions themselves allow: programmed, orientation speed, an arc's radius (not the
+  // axes: those are probed on the contour too).
+  const double v_both = motions_.empty() ? 0.0 : std::min(motions_.back().v_geometry, body.v);
   if (blend && slowest.v < kSharpCorner * v_both) {
     if (dissolvable()) return Added::NotHere;
     const Motion& A = motions_.back();
@@ -191,6 +195,7 @@ LookaheadChain::Added LookaheadChain::add(const MotionSpec& spec, int index,
     messages.push_back({Severity::Error, pr.fault->code, name + ": " + pr.fault->what, index});
     return Added::Refused;
   }
+  m.v_geometry = body.v;
   body.cap(pr.v.v, pr.v.why);
   m.path.a = std::min(m.path.a, pr.a), m.path.j = std::min(m.path.j, pr.j);
 
@@ -225,7 +230,7 @@ LookaheadChain::Added LookaheadChain::add(const MotionSpec& spec, int index,
       const double part = blends_.back().length() / kBlendParts, s_blend = a_body.s0 + a_body.length;
       for (int i = 0; i < kBlendParts; ++i)
         pieces_.push_back({static_cast<int>(motions_.size()) - 1, static_cast<int>(blends_.size()) - 1,
-                           s_blend + i * part, part, parts[i].v, i * part});
+                           s_blend + i * part, part, parts[i].v, blend_path.a, blend_path.j, i * part});
     }
   }
   m.zone_in = zone_in;
@@ -233,7 +238,8 @@ LookaheadChain::Added LookaheadChain::add(const MotionSpec& spec, int index,
   timing.push_back({index, c0_ * settings_.ipo_cycle, 0, false});
   const double s0 = pieces_.empty() ? 0.0 : pieces_.back().s0 + pieces_.back().length;
   motions_.push_back(std::move(m));
-  pieces_.push_back({static_cast<int>(motions_.size()) - 1, -1, s0, 0, body.v});
+  const Motion& added = motions_.back();
+  pieces_.push_back({static_cast<int>(motions_.size()) - 1, -1, s0, 0, body.v, added.path.a, added.path.j});
   if (!spec.approx.dis_m) closed_ = true;
   pieces_.back().length = body_end(static_cast<int>(motions_.size()) - 1) - motions_.back().zone_in;
   q_end_ = pr.q_end;
@@ -339,9 +345,8 @@ void LookaheadChain::replan(double t_star, std::vector<RcsMessage>& messages) {
   const MotionSample now = path_at(t_star);
   const double end = window_end();
   const int last = std::min(cur_ + settings_.lookahead_depth, static_cast<int>(motions_.size()) - 1);
-  ProfileLimits lim{0, kInf, kInf};
-  for (int k = cur_; k <= last; ++k)
-    lim.a = std::min(lim.a, motions_[k].path.a), lim.j = std::min(lim.j, motions_[k].path.j);
+  ProfileLimits lim{0, 0, 0};  // the highest of the window; each segment has its own
+  for (const Piece& p : pieces_) lim.a = std::max(lim.a, p.a), lim.j = std::max(lim.j, p.j);
   std::vector<ChainSegment> segments;
   std::vector<double> junction;
   const Piece* before = nullptr;
@@ -349,7 +354,7 @@ void LookaheadChain::replan(double t_star, std::vector<RcsMessage>& messages) {
     const double lo = std::max(p.s0, now.p), hi = std::min(p.s0 + p.length, end);
     if (hi - lo <= kTiny) continue;
     if (!segments.empty()) junction.push_back(before->blend < 0 && p.blend < 0 ? 0.0 : kInf);
-    segments.push_back({hi - lo, p.v_max});
+    segments.push_back({hi - lo, p.v_max, p.a, p.j});
     before = &p;
   }
   Span span{ChainPlan{}, t_star, now.p};

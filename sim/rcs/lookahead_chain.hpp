@@ -68,7 +68,8 @@ class LookaheadChain {
     int index = 0, slot = 0;  // 1-based program index; its entry in the timing list
     PathCurve curve;
     double v_max = 0;              // programmed path speed × override [m/s]
-    ProfileLimits path;            // the path's a and j on this motion (v unused)
+    double v_geometry = 0;         // … and its orientation speed and arc radius allow [m/s]
+    ProfileLimits path;            // the path's a and j on this motion's body (v unused)
     double zone_in = 0, zone = 0;  // blend distances at its start and end [m] (0: none)
     double peak = 0;               // the path speed it reached [m/s]
   };
@@ -77,7 +78,8 @@ class LookaheadChain {
     int blend = -1;             // index into blends_; -1: the body of `motion`
     double s0 = 0, length = 0;  // along the chain [m]
     double v_max = 0;
-    double offset = 0;  // a blend part: where it starts along the contour [m]
+    double a = 0, j = 0;  // the path's acceleration and jerk limits on it [m/s², m/s³]
+    double offset = 0;    // a blend part: where it starts along the contour [m]
   };
   struct Span {  // a plan in force from t0 [s, program clock], starting at chain position s0
     ChainPlan plan;

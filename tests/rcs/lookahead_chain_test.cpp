@@ -238,10 +238,13 @@ TEST_F(LookaheadTest, TangentArcKeepsTheSpeedItsRadiusAllows) {
     const bool at_transition = (x - P1.translation()).norm() < 0.012 || (x - P2.translation()).norm() < 0.012;
     if (at_transition) slowest = std::min(slowest, speed[k]);
   }
-  // Through both transitions. The issue asks ≥ 99 % of min(v, √(acc_cp·R)); measured 32 % (0.10 of 0.32
-  // m/s): the 10 mm contours into and out of the arc must raise the curvature from 0 to 1/R, and their
-  // normal jerk v³·|dκ/ds| ≤ jerk_cp (20 m/s³) binds. Open in issue #13; this asserts what holds today.
-  EXPECT_GT(slowest, 0.3 * v_arc);
+  // Through both transitions. The issue asks ≥ 99 % of min(v, √(acc_cp·R)). No jerk-limited contour can do
+  // that here: a G2 contour of length ℓ ≈ 2·C_DIS that raises the curvature from 0 to 1/R has |dκ/ds| ≥
+  // 1/(R·ℓ) somewhere (mean value theorem), so v³·|dκ/ds| ≤ jerk_cp caps it at ∛(jerk_cp·R·ℓ) = 0.271 m/s,
+  // 86 % of √(acc_cp·R) = 0.316 m/s. The clothoid-weight contour has |dκ/ds| = 3.3/(R·ℓ): measured 57 %
+  // (0.181 m/s, its curvature-rate limit). It was 32 % when this case was flown by superposition.
+  EXPECT_GT(slowest, 0.55 * v_arc);
+  EXPECT_LT(slowest, std::cbrt(20.0 * R * 0.02) * 1.01);  // never above the jerk bound
   RecordProperty("transition_speed_fraction", std::to_string(slowest / v_arc));
   expect_within_limits(*m, r.samples, settings.ipo_cycle, true);
   const auto [a_peak, j_peak] = cartesian_peaks(r, r.timing[1].start_s);
@@ -292,10 +295,11 @@ TEST_F(LookaheadTest, ASharpCornerInsideAChainStopsAndSaysWhy) {
             std::string::npos)
       << r.messages[0].text;
   EXPECT_FALSE(r.timing[2].flyby);
-  // Not faster than the exact stop either: measured 2.076 s against 1.968 s, because the chain's path
-  // acceleration is the lowest any of its motions allows (the axis probes' ½·qdd_max/|dq/ds|), here the
-  // third one's. Open in issue #13; this bounds it.
-  EXPECT_LE(r.duration(), 1.1 * exact.duration());
+  // Not faster than the exact stop either: measured 2.016 s against 1.968 s (2.076 s while the chain's
+  // path acceleration was the lowest of all its motions; each piece keeps its own now). What is left: on
+  // the third motion the axis probes' bound ½·qdd_max/|dq/ds| is below what the LIN planner finds from its
+  // samples when the motion is planned on its own.
+  EXPECT_LE(r.duration(), 1.03 * exact.duration());
   RecordProperty("duration_vs_exact_stop",
                  std::to_string(r.duration()) + " vs " + std::to_string(exact.duration()));
   double closest = 1e9;

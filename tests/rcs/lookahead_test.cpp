@@ -229,6 +229,27 @@ TEST(Lookahead, SlowMiddleSegmentKeepsItsSpeed) {
   }
 }
 
+TEST(Lookahead, ASegmentKeepsItsOwnAccelerationLimit) {
+  // The first 50 mm allow 0.5 m/s² (their axes), the rest the chain's 2: the plan keeps 0.5 m/s² there
+  // only, so it is faster than a plan under 0.5 m/s² everywhere and slower than one under 2.
+  std::vector<ChainSegment> seg{{0.05, 0.5, 0.5}, {0.2, 0.5}, {0.2, 0.5}};
+  const std::vector<double> jl{kInf, kInf};
+  for (ProfileKind kind : {kSmooth, kRamp}) {
+    SCOPED_TRACE(std::string(to_string(kind)));
+    const ChainPlan plan = plan_or_fail(kind, seg, jl, 0, kPath);
+    const double t1 = time_at(plan, 0.05);
+    for (int k = 0; k < 400; ++k) EXPECT_LE(std::fabs(plan.sample(t1 * k / 400).a), 0.5 * (1 + 1e-9)) << k;
+    EXPECT_GT(peak_speed(plan), 0.49);  // and 2 m/s² after it
+    check_chain(plan, kind, seg, jl, 0, kPath);
+    const ChainPlan fast = plan_or_fail(kind, equal_segments(3, 0.15, 0.5), jl, 0, kPath);
+    const ChainPlan slow = plan_or_fail(kind, equal_segments(3, 0.15, 0.5), jl, 0, {0.5, 0.5, 2.5});
+    EXPECT_LT(plan.duration(), slow.duration() - 0.1);
+    EXPECT_GT(plan.duration(), fast.duration() + 0.05);
+  }
+  seg[1].a_max = -1;
+  EXPECT_FALSE(plan_chain(kSmooth, seg, jl, 0, kPath).ok());
+}
+
 TEST(Lookahead, MergeAcrossSpeedChangeUsesTheLimitThatHolds) {
   const ProfileLimits fast{1.0, 2, 10};
   {  // 10 mm at 1 m/s cannot get beyond 0.1 m/s: one motion under the following 0.5 m/s

@@ -288,7 +288,7 @@ TEST_F(SessionTest, MachineDataByParameterIdResetAndTerminate) {
   auto s = open("ode");
   ASSERT_TRUE(s);
   const std::vector<std::string> ids = s->rcs_parameter_ids();
-  EXPECT_EQ(ids.size(), 11u + 6 * 9);
+  EXPECT_EQ(ids.size(), 12u + 6 * 9);
   Session::RcsParameter p;
   for (const std::string& id : ids) EXPECT_EQ(s->get_rcs_data(id, p), RrsStatus::Ok) << id;
   ASSERT_EQ(s->get_rcs_data("A2.K_PP", p), RrsStatus::Ok);
