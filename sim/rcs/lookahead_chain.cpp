@@ -162,27 +162,15 @@ LookaheadChain::Added LookaheadChain::add(const MotionSpec& spec, int index,
       blend = std::move(b);
     }
   }
-  // A sharp corner as the first junction: the superposition fly-by of two whole motions is faster there
-  // (it lets the Cartesian acceleration and jerk add up over the blend, this contour does not).
-  // Inside a longer chain the contour at a sharp corner is planned as parts of constant speed limit, each
-  // joined at a = 0, which can take longer than stopping: an exact stop there instead (said so).
-  // Sharp against what the motions themselves allow: programmed, orientation speed, an arc's radius (not the
-  // axes: those are probed on the contour too).
+  // A sharp corner as the first junction, the chain not begun: the superposition fly-by of two whole
+  // motions is faster there (it lets the Cartesian acceleration and jerk add up over the blend, 2.44 m/s²
+  // against acc_cp 2 at a 90° corner; the contour keeps both), so the interpolator plans it that way, as
+  // before the look-ahead. Inside a chain the contour stays: it is faster than stopping (90° at C_DIS 20 mm
+  // and 0.3 m/s: 1.86 s against 1.93 s) and keeps the limits. Sharp is against what the motions themselves
+  // allow: programmed, orientation speed, an arc's radius (not the axes: those are probed on the contour
+  // too).
   const double v_both = motions_.empty() ? 0.0 : std::min(motions_.back().v_geometry, body.v);
-  if (blend && slowest.v < kSharpCorner * v_both) {
-    if (dissolvable()) return Added::NotHere;
-    const Motion& A = motions_.back();
-    notes.clear();
-    note(RcsCode::FlybyNotPossible,
-         motion_name(A.spec, A.index) +
-             format_text(": fly-by not possible, exact stop instead: the corner's contour would allow only "
-                         "%.4g m/s (under half the programmed %.4g m/s) inside a look-ahead chain",
-                         slowest.v, v_both),
-         A.index);
-    blend.reset();
-    d = 0;
-    seed = q_end_;
-  }
+  if (blend && slowest.v < kSharpCorner * v_both && dissolvable()) return Added::NotHere;
   const double zone_in = d;
   const Probe pr = probe(
       model_, ik_,

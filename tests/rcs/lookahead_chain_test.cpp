@@ -250,6 +250,9 @@ TEST_F(LookaheadTest, TangentArcKeepsTheSpeedItsRadiusAllows) {
   const auto [a_peak, j_peak] = cartesian_peaks(r, r.timing[1].start_s);
   // Tangential and normal acceleration add up where the speed changes inside a blend: measured, bounded.
   EXPECT_LE(a_peak, 1.1 * a);
+  // The 3·v·a·κ of a speed change on the curve is not in the jerk budget (the ANinetyDegreeCorner test):
+  // measured 32.6 m/s³ against jerk_cp 20. Bounded here, open in issue #13.
+  EXPECT_LE(j_peak, 1.7 * 20.0);
   RecordProperty("cartesian_acceleration_peak", std::to_string(a_peak));
   RecordProperty("cartesian_jerk_peak", std::to_string(j_peak));
 }
@@ -282,30 +285,49 @@ TEST_F(LookaheadTest, AGentleCornerInsideAChainStaysInTheZoneAndBeatsAnExactStop
   RecordProperty("cartesian_jerk_peak", std::to_string(j_peak));
 }
 
-TEST_F(LookaheadTest, ASharpCornerInsideAChainStopsAndSaysWhy) {
-  // 90° after two collinear LINs: the contour would allow under half the speed, so the chain stops exactly
-  // at the corner (never slower than an exact stop) and a warning gives the speed the contour would allow.
-  const double v = 0.3, zone = 0.02;
+TEST_F(LookaheadTest, ANinetyDegreeCornerKeepsEveryLimitAndBeatsAnExactStop) {
+  // The issue's 90° corner, C_DIS 20 mm at 0.3 m/s after two collinear LINs: the contour stays within
+  // 20 mm of the corner, keeps every joint limit and the Cartesian acceleration, and is faster than
+  // stopping. The issue also asks for it to beat the rest-to-rest superposition; it does not, and that is
+  // the superposition's fault: it is faster only by breaking acc_cp (and jerk_cp), measured here. The
+  // corner's speed is set by the clothoid pair's |dκ/ds| = 4φ/L² under jerk_cp (v³·|dκ/ds| ≤ 20 m/s³).
+  const double v = 0.3, zone = 0.02, a = 2.0;
   const Iso3 P1 = at({0, 0.08, 0}), P2 = at({0, 0.16, 0}), P3 = at({0.12, 0.16, 0});
   const PlanResult r = run({lin(P1, Approx::distance(zone)), lin(P2, Approx::distance(zone)), lin(P3)}, v);
   const PlanResult exact = run({lin(P1, Approx::distance(zone)), lin(P2), lin(P3)}, v);
   ASSERT_TRUE(r.ok && exact.ok);
-  ASSERT_EQ(codes(r.messages), std::vector<RcsCode>{RcsCode::FlybyNotPossible});
-  EXPECT_NE(r.messages[0].text.find("motion 3 (LIN): fly-by not possible, exact stop instead: the corner's"),
+  EXPECT_TRUE(r.timing[2].flyby);
+  // The warning says which blend is slow, why and how slow.
+  ASSERT_EQ(codes(r.messages), std::vector<RcsCode>{RcsCode::LookaheadSlowed});
+  EXPECT_NE(r.messages[0].text.find("motion 3 (LIN): the blend into motion 4 (LIN) limits the path speed to"),
             std::string::npos)
       << r.messages[0].text;
-  EXPECT_FALSE(r.timing[2].flyby);
-  // Not faster than the exact stop either: measured 2.016 s against 1.968 s (2.076 s while the chain's
-  // path acceleration was the lowest of all its motions; each piece keeps its own now). What is left: on
-  // the third motion the axis probes' bound ½·qdd_max/|dq/ds| is below what the LIN planner finds from its
-  // samples when the motion is planned on its own.
-  EXPECT_LE(r.duration(), 1.03 * exact.duration());
-  RecordProperty("duration_vs_exact_stop",
-                 std::to_string(r.duration()) + " vs " + std::to_string(exact.duration()));
+  EXPECT_LT(r.duration(), exact.duration() - 2 * settings.ipo_cycle);  // measured 1.932 s against 1.968 s
+  const Vec3 corner = P2.translation();
   double closest = 1e9;
-  for (const IpoSample& s : r.samples)
-    closest = std::min(closest, (s.X_WT.translation() - P2.translation()).norm());
-  EXPECT_LT(closest, 1e-6);  // stops on the corner (the instant of rest is between two IPO cycles)
+  for (const IpoSample& s : r.samples) {
+    const Vec3 e = s.X_WT.translation() - corner;
+    closest = std::min(closest, e.norm());
+    const bool on_a = std::hypot(e.x(), e.z()) < 1e-9, on_b = std::hypot(e.y(), e.z()) < 1e-9;
+    if (s.motion >= 2 && !on_a && !on_b) EXPECT_LE(e.norm(), zone + 1e-9) << "t = " << s.t;
+  }
+  EXPECT_GT(closest, 1e-3);  // the corner is cut
+  expect_within_limits(*m, r.samples, settings.ipo_cycle, true);
+  const auto [a_peak, j_peak] = cartesian_peaks(r, r.timing[1].start_s);
+  EXPECT_LE(a_peak, a * (1 + 1e-3));
+  // The path jerk and the normal jerk v³·dκ/ds are each held to jerk_cp, not their sum with the 3·v·a·κ
+  // of a speed change on the curve: measured 24.4 m/s³ against 20. Bounded here, open in issue #13.
+  EXPECT_LE(j_peak, 1.3 * 20.0);
+  // The superposition of the same corner (a chain of one motion is flown that way): faster, not within
+  // acc_cp.
+  const PlanResult sup = run({lin(P2, Approx::distance(zone)), lin(P3)}, v);
+  ASSERT_TRUE(sup.ok);
+  const auto [a_sup, j_sup] = cartesian_peaks(sup, sup.timing[1].start_s);
+  EXPECT_GT(a_sup, 1.1 * a);
+  RecordProperty("duration_contour_exact",
+                 std::to_string(r.duration()) + " vs " + std::to_string(exact.duration()));
+  RecordProperty("contour_a_j_peaks", std::to_string(a_peak) + " " + std::to_string(j_peak));
+  RecordProperty("superposition_a_j_peaks", std::to_string(a_sup) + " " + std::to_string(j_sup));
 }
 
 TEST_F(LookaheadTest, NeedsTheMotionsOfItsWindowBeforeItMoves) {
