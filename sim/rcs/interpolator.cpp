@@ -19,6 +19,7 @@ void Interpolator::release(const IpoSample& s, long cycle) {
   ready_.push_back(s);
   ready_.back().t = cycle * settings_.ipo_cycle;  // from whole cycles: no drift over long programs
   clock_ = cycle;
+  last_ = ready_.back();
 }
 
 void Interpolator::hold(PlannedMotion m, int from, long c0) {
@@ -40,6 +41,34 @@ void Interpolator::flush_chain() {
   chain_.reset();
 }
 
+// The chain's open end flies by into a motion the chain cannot take (PTP, WAIT, ramp, #JOINT): the chain is
+// closed and sampled to its end (as flush_chain does), its last motion's samples from the sample before its
+// first become a motion known by its samples, pending like any motion with fly-by, and add_planned
+// superposes the next motion on it in joint space (blend.hpp: window, limits, messages).
+void Interpolator::hand_over_chain() {
+  chain_->close();
+  const int last = chain_->last_index();
+  const MotionSpec spec = chain_->last_spec();
+  std::vector<IpoSample> tail;
+  long c_start = clock_;
+  IpoSample s;
+  for (IpoStatus st = chain_->next(s, messages_, timing_); st == IpoStatus::Ok || st == IpoStatus::Final;
+       st = chain_->next(s, messages_, timing_)) {
+    if (tail.empty() && s.motion != last) {
+      release(s, chain_->cycle());
+      continue;
+    }
+    if (tail.empty()) tail.push_back(last_), c_start = clock_;
+    tail.push_back(s);
+  }
+  chain_.reset();
+  if (tail.size() < 2) return;
+  for (size_t k = 0; k < tail.size(); ++k) tail[k].t = static_cast<double>(k) * settings_.ipo_cycle;
+  pending_ = PlannedMotion::from_samples(spec, last, std::move(tail));
+  pending_from_ = 1;
+  pending_c0_ = c_start;
+}
+
 // A chain of one motion, not begun, whose fly-by the look-ahead cannot do well: that motion is planned
 // whole and flies by the superposition way.
 bool Interpolator::dissolve_chain() {
@@ -58,19 +87,10 @@ bool Interpolator::add_to_chain(const MotionSpec& spec, int index, bool& taken) 
   const bool joins = chain_ && !chain_->closed() && LookaheadChain::continues(spec);
   if (!joins && chain_ && chain_->dissolvable() && !dissolve_chain()) return false;
   if (!joins) {
-    if (chain_ && !chain_->closed()) {
-      const std::string why = spec.speeds.planner != ProfileKind::Smooth ? "ramp-planner motion"
-                              : spec.type == MotionType::Lin || spec.type == MotionType::Circ
-                                  ? "#JOINT-orientation motion"
-                                  : std::string(to_string(spec.type));
-      messages_.push_back(
-          {Severity::Warning, RcsCode::FlybyNotPossible,
-           chain_->last_name() +
-               ": fly-by not possible, exact stop instead: the look-ahead does not blend into a " + why +
-               " yet",
-           chain_->last_index()});
-    }
-    flush_chain();
+    if (chain_ && !chain_->closed())
+      hand_over_chain();
+    else
+      flush_chain();
     if (pending_ || !LookaheadChain::starts(spec, settings_)) return true;
     chain_.emplace(*model_, ik_, settings_, q_end_, clock_);
   }

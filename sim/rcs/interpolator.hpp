@@ -36,12 +36,11 @@ class Interpolator {
   void emit(const PlannedMotion& m, int from, int to, long c0);  // its samples [from, to) at cycle c0 + k
   void release(const IpoSample& s, long cycle);
   void hold(PlannedMotion m, int from, long c0);
-  bool add_to_chain(const MotionSpec& spec, int index, bool& taken);
-  bool add_planned(
-      const MotionSpec& spec,
-      int index);  // planned whole, sampled up front, blended by superposition  // taken: the chain has it
-  void flush_chain();
-  bool dissolve_chain();  // closes the look-ahead chain and releases its remaining samples
+  bool add_to_chain(const MotionSpec& spec, int index, bool& taken);  // taken: the chain has it
+  bool add_planned(const MotionSpec& spec, int index);  // planned whole, sampled up front, superposed
+  void flush_chain();      // closes the look-ahead chain and releases its remaining samples
+  bool dissolve_chain();   // a one-motion chain not begun: its motion planned whole instead
+  void hand_over_chain();  // the chain's last motion becomes the pending motion of a superposition fly-by
   RobotModelPtr model_;
   InverseKinematics ik_;
   PlannerSettings settings_;
@@ -51,6 +50,7 @@ class Interpolator {
   int pending_from_ = 0;
   long pending_c0_ = 0;  // its start on the program clock [IPO cycles]
   long clock_ = 0;       // cycle of the last sample released to ready_
+  IpoSample last_;       // that sample
   VecX q_end_;
   std::vector<RcsMessage> messages_;
   std::vector<MotionTiming> timing_;

@@ -301,6 +301,14 @@ std::optional<PlannedMotion> PlannedMotion::plan(const RobotModel& model, const 
   return m;
 }
 
+PlannedMotion PlannedMotion::from_samples(const MotionSpec& spec, int index, std::vector<IpoSample> samples) {
+  PlannedMotion m;
+  m.spec_ = spec;
+  m.index_ = index;
+  m.samples_ = std::move(samples);
+  return m;
+}
+
 std::optional<CartesianMotion> PlannedMotion::geometry(const RobotModel& model, const InverseKinematics& ik,
                                                        const MotionSpec& spec, int index, const VecX& q_start,
                                                        const PlannerSettings& settings,

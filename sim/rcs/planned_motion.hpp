@@ -45,6 +45,11 @@ class PlannedMotion {
                                                  const PlannerSettings& settings,
                                                  std::vector<RcsMessage>& messages);
 
+  // A motion known only by its samples (k = 0 its start, local times k·ipo): the last motion of a look-ahead
+  // chain that flies by into a motion the chain cannot take (PTP, ramp), for the superposition fly-by. No
+  // Cartesian geometry: it blends in joint space and C_DIS counts as the TCP's distance to its end point.
+  static PlannedMotion from_samples(const MotionSpec& spec, int index, std::vector<IpoSample> samples);
+
   const MotionSpec& spec() const { return spec_; }
   int index() const { return index_; }
   int cycles() const { return static_cast<int>(samples_.size()) - 1; }

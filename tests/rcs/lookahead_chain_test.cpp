@@ -330,6 +330,37 @@ TEST_F(LookaheadTest, ANinetyDegreeCornerKeepsEveryLimitAndBeatsAnExactStop) {
   RecordProperty("superposition_a_j_peaks", std::to_string(a_sup) + " " + std::to_string(j_sup));
 }
 
+TEST_F(LookaheadTest, AChainFliesByIntoAPtpBySuperposition) {
+  // Two collinear LINs with C_DIS 20 mm, then a PTP: the chain's last motion hands over to the joint-space
+  // superposition fly-by (as a lone LIN does), which starts inside the zone; faster than stopping, every
+  // joint limit kept.
+  const double zone = 0.02;
+  const Iso3 P1 = at({0, 0.08, 0}), P2 = at({0, 0.16, 0});
+  IkRequest req;
+  req.X_WT = at({0.1, 0.1, 0.05});
+  req.seed = start_q();
+  const VecX q3 = ik.solve(req).solutions.front().q;
+  const PlanResult r = run({lin(P1, Approx::distance(zone)), lin(P2, Approx::distance(zone)), ptp(q3)}, 0.3);
+  const PlanResult exact = run({lin(P1, Approx::distance(zone)), lin(P2), ptp(q3)}, 0.3);
+  ASSERT_TRUE(r.ok && exact.ok);
+  EXPECT_TRUE(codes(r.messages).empty()) << r.messages.front().text;
+  EXPECT_TRUE(r.timing[2].flyby);
+  EXPECT_LT(r.duration(), exact.duration() - 0.03);
+  expect_within_limits(*m, r.samples, settings.ipo_cycle, true);
+  const Vec3 a0 = start().translation();
+  for (const IpoSample& s : r.samples) {
+    if (s.motion < 2) continue;
+    const Vec3 e = s.X_WT.translation() - a0;
+    if (std::hypot(e.x(), e.z()) > 1e-9) {  // the first sample off the line: the blend begins in the zone
+      EXPECT_LE((s.X_WT.translation() - P2.translation()).norm(), zone + 1e-9) << "t = " << s.t;
+      break;
+    }
+  }
+  EXPECT_LT((r.samples.back().q - q3).cwiseAbs().maxCoeff(), 1e-12);
+  RecordProperty("duration_vs_exact_stop",
+                 std::to_string(r.duration()) + " vs " + std::to_string(exact.duration()));
+}
+
 TEST_F(LookaheadTest, NeedsTheMotionsOfItsWindowBeforeItMoves) {
   Interpolator ip(m, settings, q0);
   IpoSample s;
