@@ -208,7 +208,10 @@ void run_simulate(const Args& a) {
     if (first_failure.empty() && !failure.empty()) first_failure = name + " planner: " + failure;
   }
   nlohmann::json out = {{"planner", {"smooth", "ramp"}}};
-  for (auto it = runs[0].begin(); it != runs[0].end(); ++it) out[it.key()] = {it.value(), runs[1][it.key()]};
+  // json::array: a brace list of two values would be read as a key-value pair when the first is a string
+  // or a one-string list ({"A1"}, {"A2"} became {"A1": "A2"}).
+  for (auto it = runs[0].begin(); it != runs[0].end(); ++it)
+    out[it.key()] = nlohmann::json::array({it.value(), runs[1][it.key()]});
   if (!a.svg.empty()) {  // and the two in one figure, under the name given
     write_text_file(a.svg, "--svg",
                     compare_svg(plot_title(*m, a) + ", smooth vs ramp planner (" +
