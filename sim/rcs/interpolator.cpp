@@ -76,6 +76,7 @@ bool Interpolator::dissolve_chain() {
   const int first_index = chain_->last_index();
   q_end_ = chain_->q_start();
   chain_.reset();
+  messages_.resize(chain_messages_);  // what the chain said of it (107, 103): planned anew, it says its own
   timing_.pop_back();
   --count_;
   return add_planned(first, first_index);
@@ -93,6 +94,7 @@ bool Interpolator::add_to_chain(const MotionSpec& spec, int index, bool& taken) 
       flush_chain();
     if (pending_ || !LookaheadChain::starts(spec, settings_)) return true;
     chain_.emplace(*model_, ik_, settings_, q_end_, clock_);
+    chain_messages_ = messages_.size();
   }
   switch (chain_->add(spec, index, messages_, timing_)) {
     case LookaheadChain::Added::Yes:

@@ -53,6 +53,7 @@ class Interpolator {
   IpoSample last_;       // that sample
   VecX q_end_;
   std::vector<RcsMessage> messages_;
+  size_t chain_messages_ = 0;  // messages_ before the chain's first motion (dissolve_chain takes them back)
   std::vector<MotionTiming> timing_;
   int count_ = 0;
   bool refused_ = false;  // the last add() was refused

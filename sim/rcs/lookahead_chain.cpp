@@ -2,11 +2,12 @@
 //
 // Axis limits along the path. When a motion is added its pieces are probed by IK at points every ~5 mm
 // (8 to 48 per body, 8 per blend): at each, dq/ds and d²q/ds² by the sampler's central differences over
-// ±0.05 mm of path. Joint velocity is q_s·v and joint acceleration q_ss·v² + q_s·a, so a piece's speed
-// limit is min over axes and points of qd_max/|q_s| and √(½·qdd_max/|q_ss|), and the path acceleration
-// of the motion is at most ½·qdd_max/|q_s| (half of each budget to either term); the joint jerk is held to
-// ½·qddd_max/|q_s| through the path jerk (its q_ss and q_sss terms are not bounded). All with a 5 % margin:
-// the probes are points, and the sampled use between them is checked by the tests, not here.
+// ±0.05 mm of path, and d³q/ds³ by the difference of d²q/ds² between neighbouring points. Joint velocity is
+// q_s·v, acceleration q_s·a + q_ss·v², jerk q_s·j + 3·q_ss·v·a + q_sss·v³. A piece's speed limit keeps
+// q_s·v within qd_max, q_ss·v² within half of qdd_max and q_sss·v³ within 80 % of qddd_max (the largest
+// |q_s|, |q_ss|, |q_sss| of each axis over the points); its path acceleration and jerk get what is left at
+// that speed (Probe::path_limits; plan_chain keeps each piece's own). All with a 5 % margin: the probes are
+// points, and the sampled use between them is checked by the tests (tests/rcs/lookahead_random_test.cpp).
 #include "sim/rcs/lookahead_chain.hpp"
 
 #include <algorithm>
@@ -47,10 +48,28 @@ Iso3 pose_of(const Vec3& x, const Quat& r) {
 }  // namespace
 
 struct LookaheadChain::Probe {
-  Bound v;                    // the piece's speed limit from the axes
-  double a = kInf, j = kInf;  // the path acceleration and jerk the axes allow
-  VecX q_end;                 // the joints at the piece's end
+  Bound v;  // the piece's speed limit from the axes
+  // Per axis, the largest |dq/ds|, |d²q/ds²| and |d³q/ds³| over the points (the third by the difference
+  // of the second between neighbouring points) [rad/m, rad/m², rad/m³].
+  VecX q_s, q_ss, q_sss;
+  VecX q_end;  // the joints at the piece's end
   std::optional<SampleFault> fault;
+
+  // The path acceleration and jerk the axes leave at path speed v (the piece's limit, the highest speed
+  // it is run at). q̈ = q_s·s̈ + q_ss·ṡ²: s̈ gets what q_ss·v² leaves. q⃛ = q_s·s⃛ + 3·q_ss·ṡ·s̈ + q_sss·ṡ³:
+  // of what q_sss·v³ leaves, half to 3·q_ss·v·s̈ and half to s⃛.
+  ProfileLimits path_limits(const RobotModel& model, double v) const {
+    ProfileLimits lim{0, kInf, kInf};
+    for (int k = 0; k < model.nq; ++k) {
+      const JointLimits& l = model.limits[k];
+      const double acc = kMargin * l.qdd_max - q_ss[k] * v * v;
+      const double jerk = 0.5 * (kMargin * l.qddd_max - q_sss[k] * v * v * v);
+      if (q_s[k] > 0) lim.a = std::min(lim.a, acc / q_s[k]);
+      if (q_ss[k] > 0 && v > 0) lim.a = std::min(lim.a, jerk / (3 * q_ss[k] * v));
+      if (q_s[k] > 0) lim.j = std::min(lim.j, jerk / q_s[k]);
+    }
+    return lim;
+  }
 };
 
 LookaheadChain::LookaheadChain(const RobotModel& model, const InverseKinematics& ik,
@@ -101,11 +120,13 @@ LookaheadChain::Added LookaheadChain::add(const MotionSpec& spec, int index,
     body.cap(std::sqrt(a_cp * m.curve.radius()),
              format_text("the arc's radius of %.4g mm (v²/R ≤ acc_cp)", m.curve.radius() * 1e3));
 
+  m.cartesian = m.path;
   // The junction with the motion before: a blend contour, or a stop where the path reverses.
   std::optional<BlendCurve> blend;
   ProfileLimits blend_path;  // the path's a and j on the blend (v unused)
   Bound through;  // the blend's speed limit from the programmed speeds, the orientation and the axes
-  std::array<Bound, kBlendParts> parts;  // … and each part's from the curvature
+  std::array<Bound, kBlendParts> parts;              // … and each part's from the curvature
+  std::array<ProfileLimits, kBlendParts> part_path;  // each part's path acceleration and jerk limit
   Bound slowest;
   double d = 0;
   VecX seed = q_end_;
@@ -143,8 +164,8 @@ LookaheadChain::Added LookaheadChain::add(const MotionSpec& spec, int index,
         return Added::Refused;
       }
       through.cap(pb.v.v, pb.v.why);
-      // The blend's path limits: both motions' and what the axes allow on the contour.
-      blend_path = {0, std::min({A.path.a, m.path.a, pb.a}), std::min({A.path.j, m.path.j, pb.j})};
+      // The blend's path limits: both motions' (the axes on the contour: per part, at its speed).
+      blend_path = {0, std::min(A.cartesian.a, m.path.a), std::min(A.cartesian.j, m.path.j)};
       // The curvature is low near the contour's ends and peaks inside: each part gets its own limit.
       const double a = blend_path.a, j = blend_path.j;
       for (int i = 0; i < kBlendParts; ++i) {
@@ -157,6 +178,8 @@ LookaheadChain::Added LookaheadChain::add(const MotionSpec& spec, int index,
                    format_text("its curvature (radius %.4g mm; v²·κ ≤ acc_cp)", 1e3 / kappa));
         if (rate > 0) part.cap(std::cbrt(j / rate), "its change of curvature (v³·|dκ/ds| ≤ jerk_cp)");
         if (part.v < slowest.v) slowest = part;
+        const ProfileLimits axes = pb.path_limits(model_, part.v);
+        part_path[i] = {0, std::min(a, axes.a), std::min(j, axes.j)};
       }
       seed = pb.q_end;
       blend = std::move(b);
@@ -185,7 +208,8 @@ LookaheadChain::Added LookaheadChain::add(const MotionSpec& spec, int index,
   }
   m.v_geometry = body.v;
   body.cap(pr.v.v, pr.v.why);
-  m.path.a = std::min(m.path.a, pr.a), m.path.j = std::min(m.path.j, pr.j);
+  const ProfileLimits axes = pr.path_limits(model_, body.v);
+  m.path.a = std::min(m.path.a, axes.a), m.path.j = std::min(m.path.j, axes.j);
 
   // Where the look-ahead must run slower than programmed: a warning, or in strict mode an error.
   auto slowed = [&](const Bound& b, double programmed, const std::string& where) -> bool {
@@ -218,7 +242,7 @@ LookaheadChain::Added LookaheadChain::add(const MotionSpec& spec, int index,
       const double part = blends_.back().length() / kBlendParts, s_blend = a_body.s0 + a_body.length;
       for (int i = 0; i < kBlendParts; ++i)
         pieces_.push_back({static_cast<int>(motions_.size()) - 1, static_cast<int>(blends_.size()) - 1,
-                           s_blend + i * part, part, parts[i].v, blend_path.a, blend_path.j, i * part});
+                           s_blend + i * part, part, parts[i].v, part_path[i].a, part_path[i].j, i * part});
     }
   }
   m.zone_in = zone_in;
@@ -245,10 +269,12 @@ void LookaheadChain::close() {
 LookaheadChain::Probe LookaheadChain::probe(const RobotModel& model, const InverseKinematics& ik,
                                             const PoseAt& pose, double length, const VecX& seed) {
   Probe p;
+  p.q_s = p.q_ss = p.q_sss = VecX::Zero(model.nq);
   CartesianSampler sampler(model, ik, seed);
   const PoseFunction f = [&](double tau) { return pose(tau * kProbeScale); };
-  const int n = std::clamp(static_cast<int>(std::ceil(length / 0.005)), 8, 48);
+  const int n = std::clamp(static_cast<int>(std::ceil(length / 0.005)), 16, 48);
   IpoSample out;
+  VecX q_ss_before;
   for (int i = 0; i <= n; ++i) {
     const double s = i < n ? length * (i + 0.5) / n : length;  // interior points, then the end for its joints
     if (auto fault = sampler.sample(f, s / kProbeScale, out)) {
@@ -259,18 +285,21 @@ LookaheadChain::Probe LookaheadChain::probe(const RobotModel& model, const Inver
       return p;
     }
     if (i == n) break;
-    for (int k = 0; k < model.nq; ++k) {
-      const JointLimits& l = model.limits[k];
-      const double q_s = std::fabs(out.qd[k]) / kProbeScale;
-      const double q_ss = std::fabs(out.qdd[k]) / (kProbeScale * kProbeScale);
-      if (q_s > 0) {
-        p.v.cap(kMargin * l.qd_max / q_s, model.joint_names[k] + "'s velocity limit");
-        p.a = std::min(p.a, kMargin * 0.5 * l.qdd_max / q_s);
-        p.j = std::min(p.j, kMargin * 0.5 * l.qddd_max / q_s);
-      }
-      if (q_ss > 0)
-        p.v.cap(std::sqrt(kMargin * 0.5 * l.qdd_max / q_ss), model.joint_names[k] + "'s acceleration limit");
-    }
+    const VecX q_ss = out.qdd / (kProbeScale * kProbeScale);  // signed, for the difference
+    p.q_s = p.q_s.cwiseMax(out.qd.cwiseAbs() / kProbeScale);
+    p.q_ss = p.q_ss.cwiseMax(q_ss.cwiseAbs());
+    if (i > 0) p.q_sss = p.q_sss.cwiseMax((q_ss - q_ss_before).cwiseAbs() / (length / n));
+    q_ss_before = q_ss;
+  }
+  // The speed: q̇ = q_s·ṡ within the velocity limit; q_ss·ṡ² within half the acceleration limit and q_sss·ṡ³
+  // within 80 % of the jerk limit (the rest is the path's: path_limits).
+  for (int k = 0; k < model.nq; ++k) {
+    const JointLimits& l = model.limits[k];
+    const std::string& axis = model.joint_names[k];
+    if (p.q_s[k] > 0) p.v.cap(kMargin * l.qd_max / p.q_s[k], axis + "'s velocity limit");
+    if (p.q_ss[k] > 0)
+      p.v.cap(std::sqrt(kMargin * 0.5 * l.qdd_max / p.q_ss[k]), axis + "'s acceleration limit");
+    if (p.q_sss[k] > 0) p.v.cap(std::cbrt(kMargin * 0.8 * l.qddd_max / p.q_sss[k]), axis + "'s jerk limit");
   }
   p.q_end = out.q;
   return p;
@@ -329,10 +358,9 @@ MotionSample LookaheadChain::path_at(double t) const {
   return m;
 }
 
-void LookaheadChain::replan(double t_star, std::vector<RcsMessage>& messages) {
+bool LookaheadChain::replan(double t_star) {
   const MotionSample now = path_at(t_star);
   const double end = window_end();
-  const int last = std::min(cur_ + settings_.lookahead_depth, static_cast<int>(motions_.size()) - 1);
   ProfileLimits lim{0, 0, 0};  // the highest of the window; each segment has its own
   for (const Piece& p : pieces_) lim.a = std::max(lim.a, p.a), lim.j = std::max(lim.j, p.j);
   std::vector<ChainSegment> segments;
@@ -347,20 +375,17 @@ void LookaheadChain::replan(double t_star, std::vector<RcsMessage>& messages) {
   }
   Span span{ChainPlan{}, t_star, now.p};
   if (!segments.empty()) {
-    const double v = std::min(now.v, segments.front().v_max);
-    auto plan = plan_chain(ProfileKind::Smooth, segments, junction, v, lim);
-    if (!plan) {  // cannot happen by construction (the old plan stops within the new window); say so if it
-                  // does
-      messages.push_back({Severity::Warning, RcsCode::LookaheadSlowed,
-                          "look-ahead: re-plan failed (" + plan.error() + "); braking as hard as allowed",
-                          0});
-      const auto v_ok = max_start_speed(ProfileKind::Smooth, segments, junction, lim);
-      plan = plan_chain(ProfileKind::Smooth, segments, junction, v_ok ? std::min(v, *v_ok) : 0.0, lim);
-    }
-    if (plan) span.plan = std::move(plan).value();
+    auto plan =
+        plan_chain(ProfileKind::Smooth, segments, junction, std::min(now.v, segments.front().v_max), lim);
+    // Not from this state (plan_chain joins its groups at a = 0, which can need more room to brake than the
+    // plan in force takes): that plan still holds, it keeps every limit and stops within its own window,
+    // which is still part of the chain; the next instant with a = 0 tries again.
+    if (!plan) return false;
+    span.plan = std::move(plan).value();
   }
   spans_.push_back(std::move(span));
   if (spans_.size() > 2) spans_.erase(spans_.begin());
+  return true;
 }
 
 void LookaheadChain::finish_motion(int k, std::vector<RcsMessage>& messages,
@@ -398,8 +423,15 @@ IpoStatus LookaheadChain::next(IpoSample& out, std::vector<RcsMessage>& messages
             ? c0_ * ipo
             : spans_.back().t0 + spans_.back().plan.next_zero_acceleration(cycle_ * ipo - spans_.back().t0);
     if (t_star <= t + kTiny) {
-      replan(t_star, messages);
-      dirty_ = false;
+      dirty_ = !replan(t_star);
+      if (dirty_ && spans_.empty()) {  // from rest plan_chain only fails on input it was not given
+        messages.push_back({Severity::Error, RcsCode::InvalidRequest,
+                            motion_name(motions_[cur_].spec, motions_[cur_].index) +
+                                ": the look-ahead found no path-speed plan from rest",
+                            motions_[cur_].index});
+        done_ = true;
+        return IpoStatus::Idle;
+      }
     }
   }
   const PoseFunction pose = [this](double time) { return pose_at(path_at(time).p); };

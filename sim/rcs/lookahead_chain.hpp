@@ -69,7 +69,8 @@ class LookaheadChain {
     PathCurve curve;
     double v_max = 0;              // programmed path speed × override [m/s]
     double v_geometry = 0;         // … and its orientation speed and arc radius allow [m/s]
-    ProfileLimits path;            // the path's a and j on this motion's body (v unused)
+    ProfileLimits cartesian;       // acc_cp, jerk_cp (and the orientation's) with the overrides (v unused)
+    ProfileLimits path;            // … and what the axes leave on this motion's body
     double zone_in = 0, zone = 0;  // blend distances at its start and end [m] (0: none)
     double peak = 0;               // the path speed it reached [m/s]
   };
@@ -94,7 +95,7 @@ class LookaheadChain {
   Iso3 pose_at(double s) const;
   MotionSample path_at(double t) const;  // s, v, a along the chain at program time t
   int motion_at(double s) const;         // the motion a sample at s belongs to (the next one in a blend)
-  void replan(double t_star, std::vector<RcsMessage>& messages);
+  bool replan(double t_star);  // false: no new plan from the state at t_star (the one in force holds)
   void finish_motion(int k, std::vector<RcsMessage>& messages, std::vector<MotionTiming>& timing, double t);
 
   const RobotModel& model_;

@@ -246,6 +246,7 @@ TEST_F(LookaheadTest, TangentArcKeepsTheSpeedItsRadiusAllows) {
   EXPECT_GT(slowest, 0.55 * v_arc);
   EXPECT_LT(slowest, std::cbrt(20.0 * R * 0.02) * 1.01);  // never above the jerk bound
   RecordProperty("transition_speed_fraction", std::to_string(slowest / v_arc));
+  for (const RcsMessage& msg : r.messages) RecordProperty("message_" + std::to_string(msg.motion), msg.text);
   expect_within_limits(*m, r.samples, settings.ipo_cycle, true);
   const auto [a_peak, j_peak] = cartesian_peaks(r, r.timing[1].start_s);
   // Tangential and normal acceleration add up where the speed changes inside a blend: measured, bounded.
