@@ -20,10 +20,7 @@ double programmed_speed(const PlannedMotion& m, const PlannerSettings& s) {
 bool entered(const PlannedMotion& A, int k, const PlannerSettings& s) {
   const Approx& ap = A.spec().approx;
   if (ap.ptp_fraction) return A.axis_fraction_left(k) <= *ap.ptp_fraction / 2 + kEps;
-  if (!A.cartesian()) {  // known by its samples (PlannedMotion::from_samples): the distance to its end point
-    const double left = (A.samples()[k].X_WT.translation() - A.X_end().translation()).norm();
-    return ap.dis_m && left <= *ap.dis_m + kEps;
-  }
+  if (!A.cartesian()) return ap.dis_m && A.path_left(k) >= 0 && A.path_left(k) <= *ap.dis_m + kEps;
   const CartesianMotion& c = *A.cartesian();
   const double t = k * s.ipo_cycle;
   if (ap.dis_m) return c.path_length() - c.path_done(t) <= *ap.dis_m + kEps;

@@ -19,7 +19,6 @@ void Interpolator::release(const IpoSample& s, long cycle) {
   ready_.push_back(s);
   ready_.back().t = cycle * settings_.ipo_cycle;  // from whole cycles: no drift over long programs
   clock_ = cycle;
-  last_ = ready_.back();
 }
 
 void Interpolator::hold(PlannedMotion m, int from, long c0) {
@@ -42,15 +41,16 @@ void Interpolator::flush_chain() {
 }
 
 // The chain's open end flies by into a motion the chain cannot take (PTP, WAIT, ramp, #JOINT): the chain is
-// closed and sampled to its end (as flush_chain does), its last motion's samples from the sample before its
-// first become a motion known by its samples, pending like any motion with fly-by, and add_planned
-// superposes the next motion on it in joint space (blend.hpp: window, limits, messages).
+// closed and sampled to its end (as flush_chain does), its last motion's samples become a motion known by
+// its samples and their path left, pending like any motion with fly-by, and
+// add_planned superposes the next motion on it in joint space (blend.hpp: window, limits, messages).
 void Interpolator::hand_over_chain() {
   chain_->close();
   const int last = chain_->last_index();
   const MotionSpec spec = chain_->last_spec();
   std::vector<IpoSample> tail;
-  long c_start = clock_;
+  std::vector<double> left;  // path left at each tail sample [m]
+  long c_start = 0;
   IpoSample s;
   for (IpoStatus st = chain_->next(s, messages_, timing_); st == IpoStatus::Ok || st == IpoStatus::Final;
        st = chain_->next(s, messages_, timing_)) {
@@ -58,14 +58,19 @@ void Interpolator::hand_over_chain() {
       release(s, chain_->cycle());
       continue;
     }
-    if (tail.empty()) tail.push_back(last_), c_start = clock_;
+    if (tail.empty()) c_start = chain_->cycle();
     tail.push_back(s);
+    left.push_back(chain_->path_left());
   }
   chain_.reset();
-  if (tail.size() < 2) return;
+  if (tail.size() < 2) {
+    for (const IpoSample& x : tail) release(x, c_start);
+    return;
+  }
+  // Its sample 0 is its first in the chain (where its timing starts), not yet released: from 0 on.
   for (size_t k = 0; k < tail.size(); ++k) tail[k].t = static_cast<double>(k) * settings_.ipo_cycle;
-  pending_ = PlannedMotion::from_samples(spec, last, std::move(tail));
-  pending_from_ = 1;
+  pending_ = PlannedMotion::from_samples(spec, last, std::move(tail), std::move(left));
+  pending_from_ = 0;
   pending_c0_ = c_start;
 }
 
@@ -131,6 +136,7 @@ bool Interpolator::add(const MotionSpec& spec) {
     refused_ = false;
     return true;
   }
+  refused_ = true;  // a dissolved chain's motion, planned anew, may have cleared it: this one is not yet
   return add_planned(spec, index);
 }
 

@@ -50,7 +50,6 @@ class Interpolator {
   int pending_from_ = 0;
   long pending_c0_ = 0;  // its start on the program clock [IPO cycles]
   long clock_ = 0;       // cycle of the last sample released to ready_
-  IpoSample last_;       // that sample
   VecX q_end_;
   std::vector<RcsMessage> messages_;
   size_t chain_messages_ = 0;  // messages_ before the chain's first motion (dissolve_chain takes them back)

@@ -291,6 +291,19 @@ MotionSample ChainPlan::sample(double t) const {
   return s;
 }
 
+void ChainPlan::start_stops_on_grid(double t_origin, double cycle) {
+  double shift = 0;
+  for (size_t g = 0; g < groups.size(); ++g) {
+    groups[g].t0 += shift;
+    const bool from_rest = g == 0 ? groups[0].profile.sample(0).v == 0 : junction_v[groups[g].first - 1] == 0;
+    if (!from_rest) continue;
+    const double t = t_origin + groups[g].t0;
+    const double wait = std::ceil(t / cycle - 1e-9) * cycle - t;
+    groups[g].t0 += wait;
+    shift += wait;
+  }
+}
+
 double ChainPlan::next_zero_acceleration(double t) const {
   for (const ChainGroup& g : groups)
     if (t < g.t0 + g.profile.duration())
@@ -308,7 +321,21 @@ Expected<ChainPlan> plan_chain(ProfileKind kind, const std::vector<ChainSegment>
   const Chain c = make_chain(kind, segments, junction_limit, v_start, path_limits);
   std::vector<Group> gs = initial_groups(c);
   Expected<Attempt> first = build(c, gs);
-  if (!first) return Error{first.error()};
+  const std::string why = first ? std::string() : first.error();
+  // A start too fast to brake with a = 0 at the first breakpoints can still be slowed by one profile over
+  // the first groups (a plan in force, replaced at an instant with a = 0, brakes through them): merge
+  // them from the start until it builds, as long as there is something to merge.
+  while (!first && gs.size() > 1) {
+    const double va = gs[0].v_max, vb = gs[1].v_max;
+    std::vector<Group> wide = merged(gs, 1, std::max(va, vb));
+    first = build(c, wide);
+    if (!first && va != vb && std::min(va, vb) >= v_start) {
+      std::vector<Group> narrow = merged(gs, 1, std::min(va, vb));
+      if (Expected<Attempt> at = build(c, narrow)) first = std::move(at), wide = std::move(narrow);
+    }
+    gs = std::move(wide);
+  }
+  if (!first) return Error{why};
   Attempt cur = std::move(first).value();
   std::vector<bool> kept(segments.size() - 1, false);  // junctions whose merge was refused
   for (;;) {

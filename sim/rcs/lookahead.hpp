@@ -45,6 +45,12 @@ struct ChainPlan {
   // The earliest time ≥ t with a = 0 (Profile::next_zero_acceleration over the groups; the end at the
   // latest).
   double next_zero_acceleration(double t) const;
+  // Every group that starts from rest (the first when the plan does, and any after a junction at speed 0:
+  // an exact stop inside the chain) waits
+  // for the next instant of the grid t_origin + k·cycle on the program clock, measured from t_origin + 0,
+  // so that the stop has its own sample at rest at the stop point, as an exact stop between two motions
+  // has; the robot stands there meanwhile (sample() holds the previous group's end).
+  void start_stops_on_grid(double t_origin, double cycle);
 };
 
 // Plans the chain from the path speed v_start (a = 0) to rest at the end of the last segment.

@@ -84,8 +84,11 @@ LookaheadChain::LookaheadChain(const RobotModel& model, const InverseKinematics&
       cycle_(c0) {}
 
 bool LookaheadChain::continues(const MotionSpec& spec) {
+  // C_VEL and C_ORI fly-bys are the superposition's (a chain joins by distance): such a motion is planned
+  // whole, and the chain hands over to it.
   return (spec.type == MotionType::Lin || spec.type == MotionType::Circ) &&
-         spec.speeds.planner == ProfileKind::Smooth && spec.speeds.ori != OriMode::Joint;
+         spec.speeds.planner == ProfileKind::Smooth && spec.speeds.ori != OriMode::Joint &&
+         !spec.approx.vel_fraction && !spec.approx.ori_rad;
 }
 
 bool LookaheadChain::starts(const MotionSpec& spec, const PlannerSettings& settings) {
@@ -343,8 +346,15 @@ Iso3 LookaheadChain::pose_at(double s) const {
   return pose_of(m.curve.at(at).x, m.curve.orientation(at));
 }
 
+double LookaheadChain::path_left() const {
+  if (pieces_.empty()) return 0;
+  return std::max(0.0, pieces_.back().s0 + pieces_.back().length - path_at(cycle_ * settings_.ipo_cycle).p);
+}
+
 int LookaheadChain::motion_at(double s) const {
-  const Piece& p = piece_at(s);
+  // kTiny: the plan's positions are sums of trimmed lengths, the pieces' starts sums of whole ones; at a
+  // stop on a corner both name the same point and the sample at rest there belongs to the next motion.
+  const Piece& p = piece_at(s + kTiny);
   return p.blend >= 0 ? p.motion + 1 : p.motion;
 }
 
@@ -382,6 +392,7 @@ bool LookaheadChain::replan(double t_star) {
     // which is still part of the chain; the next instant with a = 0 tries again.
     if (!plan) return false;
     span.plan = std::move(plan).value();
+    span.plan.start_stops_on_grid(t_star, settings_.ipo_cycle);
   }
   spans_.push_back(std::move(span));
   if (spans_.size() > 2) spans_.erase(spans_.begin());
@@ -445,6 +456,12 @@ IpoStatus LookaheadChain::next(IpoSample& out, std::vector<RcsMessage>& messages
   }
   ++cycle_;
   const MotionSample st = path_at(t);
+  // At rest (a stop inside the chain, to rounding: the next group starts here): q̇ = q̈ = 0 exactly, not
+  // by the sampler's differences, whose later point already sees the next motion begin.
+  if (st.v < 1e-12 && std::fabs(st.a) < 1e-9) {
+    out.qd.setZero();
+    out.qdd.setZero();
+  }
   const int k = motion_at(st.p);
   if (k != cur_) {
     finish_motion(cur_, messages, timing, t);

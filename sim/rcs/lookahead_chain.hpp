@@ -54,6 +54,9 @@ class LookaheadChain {
   // or NeedMoreData (no sample: the look-ahead window is not filled).
   IpoStatus next(IpoSample& out, std::vector<RcsMessage>& messages, std::vector<MotionTiming>& timing);
   long cycle() const { return cycle_; }
+  // Path left from the last sample (cycle()) to the chain's end [m] (a closed chain: to its last motion's
+  // end).
+  double path_left() const;
   int last_index() const { return motions_.empty() ? 0 : motions_.back().index; }
   const MotionSpec& last_spec() const { return motions_.back().spec; }
   const VecX& q_start() const { return q_start_; }

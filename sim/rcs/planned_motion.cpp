@@ -119,6 +119,11 @@ std::optional<SampleFault> walk(const Planning& p, const CartesianMotion& cm, co
     out[k].motion = p.index;
   }
   out.front().q = q_start;  // exact, not the IK's round-off
+  // At rest at both ends (the profile is rest to rest): q̇ = 0 exactly, not the central differences, which
+  // read the first or last millisecond of the motion (up to acc_cp·h/4 for a ramp) and would differ from
+  // the neighbouring motion's end sample at the seam.
+  out.front().qd.setZero();
+  out.back().qd.setZero();
   return std::nullopt;
 }
 
@@ -264,6 +269,9 @@ LimitUse limit_use(const RobotModel& model, const std::vector<IpoSample>& sample
       const JointLimits& l = model.limits[i];
       u.v_axis[i] = std::max(u.v_axis[i], std::fabs(samples[k].qd[i]) / l.qd_max);
       u.a_axis[i] = std::max(u.a_axis[i], std::fabs(samples[k].qdd[i]) / l.qdd_max);
+      if (k > first)  // the mean acceleration over the cycle too: a peak between two samples shows there
+        u.a_axis[i] =
+            std::max(u.a_axis[i], std::fabs(samples[k].qd[i] - samples[k - 1].qd[i]) / ipo_cycle / l.qdd_max);
       if (with_jerk && k > first)
         u.j_axis[i] = std::max(u.j_axis[i],
                                std::fabs(samples[k].qdd[i] - samples[k - 1].qdd[i]) / ipo_cycle / l.qddd_max);
@@ -301,11 +309,13 @@ std::optional<PlannedMotion> PlannedMotion::plan(const RobotModel& model, const 
   return m;
 }
 
-PlannedMotion PlannedMotion::from_samples(const MotionSpec& spec, int index, std::vector<IpoSample> samples) {
+PlannedMotion PlannedMotion::from_samples(const MotionSpec& spec, int index, std::vector<IpoSample> samples,
+                                          std::vector<double> path_left) {
   PlannedMotion m;
   m.spec_ = spec;
   m.index_ = index;
   m.samples_ = std::move(samples);
+  m.path_left_ = std::move(path_left);
   return m;
 }
 

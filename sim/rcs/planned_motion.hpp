@@ -15,8 +15,9 @@
 
 namespace rds {
 
-// How much of each joint limit a sampled trajectory uses (1 = at the limit), and by which axis. Velocity and
-// acceleration at the samples; jerk as the difference of sampled accelerations over one cycle (smooth only).
+// How much of each joint limit a sampled trajectory uses (1 = at the limit), and by which axis. Velocity at
+// the samples; acceleration at the samples and as the mean over each cycle (the velocity difference); jerk
+// as the difference of sampled accelerations over one cycle (smooth only).
 struct LimitUse {
   VecX v_axis, a_axis, j_axis;  // per axis (nq)
   double v = 0, a = 0, j = 0;   // the largest of each, and its axis
@@ -45,10 +46,13 @@ class PlannedMotion {
                                                  const PlannerSettings& settings,
                                                  std::vector<RcsMessage>& messages);
 
-  // A motion known only by its samples (k = 0 its start, local times k·ipo): the last motion of a look-ahead
-  // chain that flies by into a motion the chain cannot take (PTP, ramp), for the superposition fly-by. No
-  // Cartesian geometry: it blends in joint space and C_DIS counts as the TCP's distance to its end point.
-  static PlannedMotion from_samples(const MotionSpec& spec, int index, std::vector<IpoSample> samples);
+  // A motion known only by its samples (k = 0 its start, local times k·ipo) and the path left at each [m]:
+  // the last motion of a look-ahead chain that flies by into a motion the chain cannot take (PTP, ramp),
+  // for the superposition fly-by. No Cartesian geometry: it blends in joint space, C_DIS on path_left.
+  static PlannedMotion from_samples(const MotionSpec& spec, int index, std::vector<IpoSample> samples,
+                                    std::vector<double> path_left);
+  // The path left at sample k of a motion known by its samples (from_samples); -1 otherwise.
+  double path_left(int k) const { return path_left_.empty() ? -1.0 : path_left_[k]; }
 
   const MotionSpec& spec() const { return spec_; }
   int index() const { return index_; }
@@ -66,6 +70,7 @@ class PlannedMotion {
   int index_ = 0;
   std::vector<IpoSample> samples_;
   std::optional<CartesianMotion> cart_;
+  std::vector<double> path_left_;  // from_samples only
   double axis_fraction(int k, bool left) const;
 };
 
