@@ -276,7 +276,9 @@ TEST_F(LookaheadTest, AGentleCornerInsideAChainStaysInTheZoneAndBeatsAnExactStop
     closest = std::min(closest, (x - corner).norm());
     const Vec3 e = x - corner;
     const bool on_a = std::hypot(e.x(), e.z()) < 1e-9, on_b = (e - e.dot(b_dir) * b_dir).norm() < 1e-9;
-    if (!on_a && !on_b) EXPECT_LE(e.norm(), zone + 1e-9) << "t = " << s.t;
+    if (!on_a && !on_b) {
+      EXPECT_LE(e.norm(), zone + 1e-9) << "t = " << s.t;
+    }
   }
   EXPECT_GT(closest, 1e-4);  // the corner is cut
   expect_within_limits(*m, r.samples, settings.ipo_cycle, true);
@@ -310,7 +312,9 @@ TEST_F(LookaheadTest, ANinetyDegreeCornerKeepsEveryLimitAndBeatsAnExactStop) {
     const Vec3 e = s.X_WT.translation() - corner;
     closest = std::min(closest, e.norm());
     const bool on_a = std::hypot(e.x(), e.z()) < 1e-9, on_b = std::hypot(e.y(), e.z()) < 1e-9;
-    if (s.motion >= 2 && !on_a && !on_b) EXPECT_LE(e.norm(), zone + 1e-9) << "t = " << s.t;
+    if (s.motion >= 2 && !on_a && !on_b) {
+      EXPECT_LE(e.norm(), zone + 1e-9) << "t = " << s.t;
+    }
   }
   EXPECT_GT(closest, 1e-3);  // the corner is cut
   expect_within_limits(*m, r.samples, settings.ipo_cycle, true);
