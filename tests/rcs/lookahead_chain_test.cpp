@@ -167,7 +167,9 @@ TEST_F(LookaheadTest, TenCollinearLinsKeepTheSpeedOfOneLongLin) {
   for (size_t k = 1; k + 1 < ten.samples.size(); ++k) {
     const double y = ten.samples[k].X_WT.translation().y() - y0;
     const double to_junction = std::fabs(y - 0.05 * std::round(y / 0.05));
-    if (to_junction < 0.004 && y > 0.02 && y < 0.48) EXPECT_GE(s10[k], 0.99 * speed_of_one_at(y)) << y;
+    if (to_junction < 0.004 && y > 0.02 && y < 0.48) {
+      EXPECT_GE(s10[k], 0.99 * speed_of_one_at(y)) << y;
+    }
   }
   EXPECT_LT((ten.samples.back().X_WT.translation() - at({0, 0.5, 0}).translation()).norm(), 1e-9);
   EXPECT_EQ(ten.samples.back().qd.norm(), 0.0);
@@ -233,8 +235,9 @@ TEST_F(LookaheadTest, TangentArcKeepsTheSpeedItsRadiusAllows) {
   for (size_t k = 1; k + 1 < r.samples.size(); ++k) {
     const Vec3 x = r.samples[k].X_WT.translation();
     const double angle = std::atan2(x.y() - c.y(), x.x() - c.x()) * kRadToDeg;  // 0° at P1, 90° at P2
-    if (std::fabs((x - c).norm() - R) < 1e-6 && angle > 30 && angle < 60)
+    if (std::fabs((x - c).norm() - R) < 1e-6 && angle > 30 && angle < 60) {
       EXPECT_LE(speed[k], v_arc * 1.01) << "angle " << angle;
+    }
     const bool at_transition = (x - P1.translation()).norm() < 0.012 || (x - P2.translation()).norm() < 0.012;
     if (at_transition) slowest = std::min(slowest, speed[k]);
   }
