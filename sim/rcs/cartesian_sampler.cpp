@@ -37,7 +37,7 @@ std::optional<SampleFault> CartesianSampler::solve_arm(double t, const Vec3& p, 
   for (int i = 3; i < model_.nq; ++i) q[i] = wrist_->q_start[i] + s * (wrist_->q_end[i] - wrist_->q_start[i]);
   for (int iter = 0; iter < 30; ++iter) {  // Newton on q1..q3: quadratic convergence from the previous sample
     const Vec3 e = p - tcp_in_world(model_, q).translation();
-    if (e.norm() < 1e-13) return std::nullopt;
+    if (e.norm() < 1e-13) return within_limits(q);
     const Eigen::Matrix3d J = geometric_jacobian(model_, q).topLeftCorner<3, 3>();
     const Eigen::FullPivLU<Eigen::Matrix3d> lu(J);
     if (lu.rank() < 3 || std::fabs(J.determinant()) < 1e-9)
@@ -45,6 +45,21 @@ std::optional<SampleFault> CartesianSampler::solve_arm(double t, const Vec3& p, 
     q.head<3>() += lu.solve(e);
   }
   return SampleFault{RcsCode::PathOutOfReach, "the arm (A1–A3) cannot put the TCP on the path"};
+}
+
+// The arm's Newton solution inside the position limits (the IK's solutions are checked by the IK; the wrist
+// is interpolated between two checked ends).
+std::optional<SampleFault> CartesianSampler::within_limits(const VecX& q) const {
+  for (int i = 0; i < model_.nq; ++i) {
+    const JointLimits& l = model_.limits[i];
+    if (q[i] < l.q_min || q[i] > l.q_max)
+      return SampleFault{
+          RcsCode::PathOutOfReach,
+          model_.joint_names[i] +
+              format_text(" would leave its position limits on the path (%.4g° in [%.4g°, %.4g°])",
+                          q[i] * kRadToDeg, l.q_min * kRadToDeg, l.q_max * kRadToDeg)};
+  }
+  return std::nullopt;
 }
 
 std::optional<SampleFault> CartesianSampler::solve_ik(const Iso3& X, const VecX& seed, VecX& q,

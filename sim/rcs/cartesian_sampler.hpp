@@ -44,6 +44,7 @@ class CartesianSampler {
                                    IkSolution* info) const;
   std::optional<SampleFault> solve_ik(const Iso3& X, const VecX& seed, VecX& q, IkSolution* info) const;
   std::optional<SampleFault> solve_arm(double t, const Vec3& p, const VecX& seed, VecX& q) const;
+  std::optional<SampleFault> within_limits(const VecX& q) const;
   std::optional<SampleFault> check_singularity(const IkSolution& s) const;
   const RobotModel& model_;
   const InverseKinematics& ik_;

@@ -71,14 +71,13 @@ constexpr bool kSanitized = false;
 constexpr bool kSanitized = false;
 #endif
 // Known defects, open in the issue tracker: a case that fails only these checks is counted apart and held
-// to kKnownDefectRate of the cases (3000 + 3000 cases at 6c98812: 11 smooth, 1 mixed).
+// to kKnownDefectRate of the cases (3000 + 3000 cases at 6c98812: 11 smooth cases).
 //  - "joint C2": the look-ahead bounds the joint jerk by IK probes (q_sss from differences of q_ss between
 //    points); in tight blends near a wrist singularity the sampled jerk exceeds q⃛_max (0.37 % of smooth
 //    cases, up to 2.04×; smooth case 770: three 16 mm CIRC blends, A4).
-//  - "joint position": a #JOINT CIRC is not checked against the position limits on its way
-//    (CartesianSampler::solve_arm; mixed case 2088, A1 0.06 rad beyond). Not a look-ahead defect.
-const std::set<std::string> kKnownDefects = {"joint C2 (acceleration change per cycle, smooth)",
-                                             "joint position"};
+// (A #JOINT CIRC that left A1's position limits, mixed case 2088, is refused with 203: the
+// sampler's arm solution is checked against the limits.)
+const std::set<std::string> kKnownDefects = {"joint C2 (acceleration change per cycle, smooth)"};
 constexpr double kKnownDefectRate = 0.005;
 
 constexpr int kSmoothCases = kSanitized ? 80 : 500, kMixedCases = kSanitized ? 160 : 1000;
