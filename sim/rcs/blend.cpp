@@ -54,9 +54,9 @@ std::string zone_misfit(const PlannedMotion& A, const PlannedMotion& B, const Pl
   for (const PlannedMotion* m : {&A, &B}) {
     if (!m->cartesian()) continue;
     const CartesianMotion& c = *m->cartesian();
-    if (ap.dis_m && *ap.dis_m > c.path_length() / 2)
+    if (ap.dis_m && *ap.dis_m > c.path_length() / 2 + kEps)  // kEps: 10 mm on a 20 mm LIN fits
       return too_big("the zone C_DIS", *ap.dis_m, c.path_length() / 2, *m, 1e3, " mm");
-    if (ap.ori_rad && c.rotation_angle() > 0 && *ap.ori_rad > c.rotation_angle() / 2)
+    if (ap.ori_rad && c.rotation_angle() > 0 && *ap.ori_rad > c.rotation_angle() / 2 + kEps)
       return too_big("the zone C_ORI", *ap.ori_rad, c.rotation_angle() / 2, *m, kRadToDeg, "°");
   }
   if (ap.vel_fraction && A.cartesian()) {

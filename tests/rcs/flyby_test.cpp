@@ -64,6 +64,23 @@ TEST_F(FlybyTest, LinLinStaysInTheZoneAndCutsTheCorner) {
   }
 }
 
+TEST_F(FlybyTest, AZoneOfExactlyHalfTheMotionFits) {
+  // C_DIS 10 mm on 20 mm LINs: half of the motion, allowed (it was refused by the round-off of the path
+  // length), by superposition (depth 0) and by the look-ahead (depth 3).
+  for (const Vec3& dir : {Vec3(0, 1, 0), Vec3(1, 1, 0), Vec3(0, 1, 1), Vec3(1, 2, 3), Vec3(-3, 1, 2)}) {
+    const Vec3 a = 0.02 * dir.normalized();
+    const Iso3 A = shifted(a), B = shifted(a + Vec3(0, 0, -0.03));
+    for (const int depth : {0, 3}) {
+      settings.lookahead_depth = depth;
+      const PlanResult r = run({lin(A, Approx::distance(0.01)), lin(B)}, ProfileKind::Smooth);
+      ASSERT_TRUE(r.ok);
+      for (const RcsMessage& msg : r.messages)
+        EXPECT_NE(msg.code, RcsCode::FlybyNotPossible) << "depth " << depth << ": " << msg.text;
+      EXPECT_TRUE(r.timing[0].flyby) << "depth " << depth;
+    }
+  }
+}
+
 TEST_F(FlybyTest, LinCircAndCircLinStayInTheZone) {
   const double zone = 0.015;
   // A quarter circle (centre X0 + (0, 0.06, 0), r = 0.06 m) leaving A along −x and arriving at C along −y;
