@@ -52,8 +52,8 @@ void Interpolator::hand_over_chain() {
   std::vector<double> left;  // path left at each tail sample [m]
   long c_start = 0;
   IpoSample s;
-  for (IpoStatus st = chain_->next(s, messages_, timing_); st == IpoStatus::Ok || st == IpoStatus::Final;
-       st = chain_->next(s, messages_, timing_)) {
+  IpoStatus st = chain_->next(s, messages_, timing_);
+  for (; st == IpoStatus::Ok || st == IpoStatus::Final; st = chain_->next(s, messages_, timing_)) {
     if (tail.empty() && s.motion != last) {
       release(s, chain_->cycle());
       continue;
@@ -61,10 +61,11 @@ void Interpolator::hand_over_chain() {
     if (tail.empty()) c_start = chain_->cycle();
     tail.push_back(s);
     left.push_back(chain_->path_left());
+    if (st == IpoStatus::Final) break;
   }
   chain_.reset();
-  if (tail.size() < 2) {
-    for (const IpoSample& x : tail) release(x, c_start);
+  if (tail.size() < 2 || st != IpoStatus::Final) {  // nothing to blend, or the chain stopped on a fault
+    for (size_t k = 0; k < tail.size(); ++k) release(tail[k], c_start + static_cast<long>(k));
     return;
   }
   // Its sample 0 is its first in the chain (where its timing starts), not yet released: from 0 on.
