@@ -255,15 +255,20 @@ LookaheadChain::Added LookaheadChain::add(const MotionSpec& spec, int index,
   motions_.push_back(std::move(m));
   const Motion& added = motions_.back();
   pieces_.push_back({static_cast<int>(motions_.size()) - 1, -1, s0, 0, body.v, added.path.a, added.path.j});
-  if (!spec.approx.dis_m) closed_ = true;
-  pieces_.back().length = body_end(static_cast<int>(motions_.size()) - 1) - motions_.back().zone_in;
   q_end_ = pr.q_end;
-  dirty_ = true;
+  if (!spec.approx.dis_m)
+    close();
+  else
+    fit_last_body();
   return Added::Yes;
 }
 
 void LookaheadChain::close() {
   closed_ = true;
+  fit_last_body();
+}
+
+void LookaheadChain::fit_last_body() {
   dirty_ = true;
   if (!motions_.empty())
     pieces_.back().length = body_end(static_cast<int>(motions_.size()) - 1) - motions_.back().zone_in;

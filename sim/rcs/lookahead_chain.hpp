@@ -93,6 +93,7 @@ class LookaheadChain {
   static Probe probe(const RobotModel& model, const InverseKinematics& ik,
                      const std::function<Iso3(double s)>& pose, double length, const VecX& seed);
   double body_end(int k) const;  // where motion k's body ends along its curve (provisional while open)
+  void fit_last_body();          // the last body's length to body_end (after an add or close); re-plan
   double window_end() const;     // chain position the current plan stops at
   const Piece& piece_at(double s) const;
   Iso3 pose_at(double s) const;
