@@ -22,7 +22,7 @@ target_link_libraries(rds_control PUBLIC rds_dynamics)
 # rcs (the interpolator) needs only the kinematics: it plans commands, it does not know dynamics or control.
 add_library(rds_rcs rcs/profile.cpp rcs/profile_between.cpp rcs/ptp.cpp rcs/lin.cpp rcs/cartesian_sampler.cpp
                     rcs/planned_motion.cpp rcs/blend.cpp rcs/interpolator.cpp rcs/validate_motion.cpp rcs/program_json.cpp
-                    rcs/fine_interpolation.cpp rcs/messages.cpp rcs/lookahead.cpp rcs/lookahead_chain.cpp rcs/path_curve.cpp rcs/blend_curve.cpp)
+                    rcs/fine_interpolation.cpp rcs/messages.cpp rcs/lookahead.cpp rcs/lookahead_chain.cpp rcs/lookahead_chain_add.cpp rcs/path_curve.cpp rcs/blend_curve.cpp)
 target_link_libraries(rds_rcs PUBLIC rds_kinematics PRIVATE nlohmann_json::nlohmann_json)
 
 # session: one virtual controller = interpolator + cascade + dynamics (the RRS services' core).

@@ -29,7 +29,7 @@ rds_test(rds_control_tests SOURCES control/design_test.cpp control/cascade_test.
 rds_test(rds_rcs_tests SOURCES rcs/profile_test.cpp rcs/profile_between_test.cpp rcs/ptp_test.cpp rcs/lin_test.cpp
                  rcs/planned_motion_test.cpp rcs/flyby_test.cpp rcs/program_json_test.cpp
                  rcs/fine_interpolation_test.cpp rcs/lookahead_test.cpp rcs/lookahead_chain_test.cpp
-                 rcs/lookahead_random_test.cpp
+                 rcs/lookahead_random_test.cpp rcs/lookahead_ptp_test.cpp
          LIBS rds_rcs nlohmann_json::nlohmann_json)
 rds_test(rds_session_tests SOURCES session/session_test.cpp session/session_services_test.cpp session/session_findings_test.cpp
          session/program_runner_test.cpp LIBS rds_session)

@@ -11,16 +11,15 @@ constexpr int kTable = 128;  // arc-length table intervals over σ ∈ [0, 2d]
 
 constexpr int kWeightGrid = 256;  // the weight table's intervals in ŝ
 
-// Turning along the contour as a fraction of the deflection, in ŝ = s/length: κ rises linearly to the
-// middle and falls back (a clothoid pair), T(ŝ) = ∫ of that triangle, and T'(ŝ).
-double turned(double x) {
+}  // namespace
+
+// T(ŝ) = ∫ of the triangle 4·min(ŝ, 1 − ŝ).
+double clothoid_turned(double x) {
   return x <= 0.5 ? 2 * x * x : 1 - 2 * (1 - x) * (1 - x);
 }
-double turning_rate(double x) {
+double clothoid_turning_rate(double x) {
   return x <= 0.5 ? 4 * x : 4 * (1 - x);
 }
-
-}  // namespace
 
 BlendCurve::BlendCurve(const PathCurve& A, const PathCurve& B, double d) : A_(A), B_(B), d_(d) {
   const Vec3 tA = A.at(A.length()).t, tB = B.at(0).t;
@@ -68,11 +67,11 @@ void BlendCurve::make_weight() {
   auto weight_of = [&](double x, double& dW_dx, double& g) {
     double W;
     if (phi < 1e-6) {
-      W = turned(x), dW_dx = turning_rate(x);
+      W = clothoid_turned(x), dW_dx = clothoid_turning_rate(x);
     } else {
-      const double th = phi * turned(x), den = std::sin(th) + std::sin(phi - th);
+      const double th = phi * clothoid_turned(x), den = std::sin(th) + std::sin(phi - th);
       W = std::sin(th) / den;
-      dW_dx = std::sin(phi) / (den * den) * phi * turning_rate(x);
+      dW_dx = std::sin(phi) / (den * den) * phi * clothoid_turning_rate(x);
     }
     g = std::sqrt((1 - W) * (1 - W) + W * W + 2 * W * (1 - W) * cos_phi);
     return W;
@@ -156,6 +155,29 @@ PathPoint BlendCurve::at(double s) const {
 Quat BlendCurve::orientation(double s) const {
   const Parts p = parts(sigma_of(s));
   return (A_.orientation(A_.length() - d_ + p.g_A) * R_P_inv_ * B_.orientation(p.g_B)).normalized();
+}
+
+JointBlend::JointBlend(const VecX& q_P, const VecX& u_A, const VecX& u_B, double d)
+    : q_P_(q_P), u_A_(u_A), u_B_(u_B), d_(d) {}
+
+void JointBlend::at(double sigma, VecX& q, VecX& q_s, VecX& q_ss) const {
+  const double x = std::clamp(sigma / (2 * d_), 0.0, 1.0), y = 1 - x;
+  // ∫0^x T: 2x³/3 up to the middle, then by the symmetry T(1 − x) = 1 − T(x).
+  const double G = x <= 0.5 ? 2 * x * x * x / 3 : 0.5 - y + 2 * y * y * y / 3;
+  const double W = clothoid_turned(x), g_B = 2 * d_ * G, g_A = 2 * d_ * x - g_B;
+  q = q_P_ - (d_ - g_A) * u_A_ + g_B * u_B_;
+  q_s = (1 - W) * u_A_ + W * u_B_;
+  q_ss = clothoid_turning_rate(x) / (2 * d_) * (u_B_ - u_A_);
+}
+
+void JointBlend::bounds(double lo, double hi, VecX& q_s, VecX& q_ss, VecX& q_sss) const {
+  const double x0 = std::clamp(lo / (2 * d_), 0.0, 1.0), x1 = std::clamp(hi / (2 * d_), x0, 1.0);
+  const double W0 = clothoid_turned(x0), W1 = clothoid_turned(x1);
+  q_s = ((1 - W0) * u_A_ + W0 * u_B_).cwiseAbs().cwiseMax(((1 - W1) * u_A_ + W1 * u_B_).cwiseAbs());
+  const double peak = clothoid_turning_rate(std::clamp(0.5, x0, x1));  // the triangle's top in [x0, x1]
+  const VecX du = (u_B_ - u_A_).cwiseAbs();
+  q_ss = peak / (2 * d_) * du;
+  q_sss = du / (d_ * d_);  // |T''| = 4 in x, over (2d)²
 }
 
 }  // namespace rds

@@ -63,4 +63,37 @@ class BlendCurve {
   std::vector<double> w_sigma_, w_, w_rate_, w_int_;  // the weight table: σ, W, dW/dσ, ∫W dσ
 };
 
+// The same spatial superposition in joint space, for a look-ahead chain of PTP motions (each a straight
+// line in joint space): between line A (unit direction u_A, ending at the corner q_P) and line B (u_B from
+// q_P), with σ ∈ [0, 2d] and the weight of the clothoid pair between two lines, W = T(σ/2d) (T below):
+//   q(σ) = q_P − (d − g_A)·u_A + g_B·u_B,   g_B = ∫W dσ,  g_A = σ − g_B,
+//   dq/dσ = (1 − W)·u_A + W·u_B,  d²q/dσ² = W'·(u_B − u_A),  d³q/dσ³ = W''·(u_B − u_A),
+//   |W'| ≤ 1/d,  |W''| = 1/d².
+// σ itself is the chain's path parameter here (the Euclidean joint distance on the lines; inside the blend
+// |dq/dσ| < 1, which the axis bounds account for): dq/dσ is u_A at the entry and u_B at the exit and
+// d²q/dσ² is 0 at both, so the path speed carries over and the command stays C2. q − q_P is a convex
+// combination of −d·u_A and d·u_B: each axis stays within d·max(|u_A|, |u_B|) of the corner, inside the
+// joint box of the three points. Every derivative is a closed form, so the look-ahead needs no probe
+// margin here; any two directions blend, a reversal included (the axes pass through rest smoothly).
+class JointBlend {
+ public:
+  JointBlend(const VecX& q_P, const VecX& u_A, const VecX& u_B, double d);
+
+  double length() const { return 2 * d_; }  // in σ
+  // q, dq/dσ and d²q/dσ² at σ (clamped to [0, 2d]).
+  void at(double sigma, VecX& q, VecX& q_s, VecX& q_ss) const;
+  // Per axis the largest |dq/dσ|, |d²q/dσ²| and |d³q/dσ³| over σ ∈ [lo, hi] (exact: dq/dσ is monotone
+  // between its ends, |W'| a triangle, |W''| constant).
+  void bounds(double lo, double hi, VecX& q_s, VecX& q_ss, VecX& q_sss) const;
+
+ private:
+  VecX q_P_, u_A_, u_B_;
+  double d_ = 0;
+};
+
+// The clothoid pair's turning as a fraction of the whole, T(x) for x = s/length ∈ [0, 1] (κ rises linearly
+// to the middle and falls back), and T'(x).
+double clothoid_turned(double x);
+double clothoid_turning_rate(double x);
+
 }  // namespace rds

@@ -48,6 +48,7 @@ void Interpolator::hand_over_chain() {
   chain_->close();
   const int last = chain_->last_index();
   const MotionSpec spec = chain_->last_spec();
+  const double chain_length = chain_->last_length();
   std::vector<IpoSample> tail;
   std::vector<double> left;  // path left at each tail sample [m]
   long c_start = 0;
@@ -70,7 +71,7 @@ void Interpolator::hand_over_chain() {
   }
   // Its sample 0 is its first in the chain (where its timing starts), not yet released: from 0 on.
   for (size_t k = 0; k < tail.size(); ++k) tail[k].t = static_cast<double>(k) * settings_.ipo_cycle;
-  pending_ = PlannedMotion::from_samples(spec, last, std::move(tail), std::move(left));
+  pending_ = PlannedMotion::from_samples(spec, last, std::move(tail), std::move(left), chain_length);
   pending_from_ = 0;
   pending_c0_ = c_start;
 }
@@ -88,18 +89,20 @@ bool Interpolator::dissolve_chain() {
   return add_planned(first, first_index);
 }
 
-// A smooth LIN/CIRC goes to the look-ahead chain when one is open, or starts one (C_DIS, nothing pending).
+// A smooth LIN/CIRC (PTP) goes to the look-ahead chain of its space when one is open, or starts one (C_DIS;
+// C_PTP), nothing pending.
 bool Interpolator::add_to_chain(const MotionSpec& spec, int index, bool& taken) {
   taken = false;
-  const bool joins = chain_ && !chain_->closed() && LookaheadChain::continues(spec);
+  const bool joins = chain_ && !chain_->closed() && LookaheadChain::continues(spec, chain_->space());
   if (!joins && chain_ && chain_->dissolvable() && !dissolve_chain()) return false;
   if (!joins) {
     if (chain_ && !chain_->closed())
       hand_over_chain();
     else
       flush_chain();
-    if (pending_ || !LookaheadChain::starts(spec, settings_)) return true;
-    chain_.emplace(*model_, ik_, settings_, q_end_, clock_);
+    const auto space = LookaheadChain::starts(spec, settings_);
+    if (pending_ || !space) return true;
+    chain_.emplace(*model_, ik_, settings_, q_end_, clock_, *space);
     chain_messages_ = messages_.size();
   }
   switch (chain_->add(spec, index, messages_, timing_)) {
@@ -116,7 +119,7 @@ bool Interpolator::add_to_chain(const MotionSpec& spec, int index, bool& taken) 
       else if (chain_->dissolvable())
         return dissolve_chain();
       else
-        flush_chain();
+        hand_over_chain();  // its last motion flies by into this one by superposition
       return true;
   }
   return true;

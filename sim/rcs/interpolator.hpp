@@ -46,7 +46,7 @@ class Interpolator {
   PlannerSettings settings_;
   std::deque<IpoSample> ready_;
   std::optional<PlannedMotion> pending_;  // flies by: its samples from pending_from_ on wait for the next
-  std::optional<LookaheadChain> chain_;   // LIN/CIRC chain with look-ahead, sampled cycle by cycle
+  std::optional<LookaheadChain> chain_;   // LIN/CIRC or PTP chain with look-ahead, sampled cycle by cycle
   int pending_from_ = 0;
   long pending_c0_ = 0;  // its start on the program clock [IPO cycles]
   long clock_ = 0;       // cycle of the last sample released to ready_

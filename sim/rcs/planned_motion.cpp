@@ -310,13 +310,21 @@ std::optional<PlannedMotion> PlannedMotion::plan(const RobotModel& model, const 
 }
 
 PlannedMotion PlannedMotion::from_samples(const MotionSpec& spec, int index, std::vector<IpoSample> samples,
-                                          std::vector<double> path_left) {
+                                          std::vector<double> path_left, double length) {
   PlannedMotion m;
   m.spec_ = spec;
   m.index_ = index;
   m.samples_ = std::move(samples);
   m.path_left_ = std::move(path_left);
+  m.length_ = length;
   return m;
+}
+
+std::optional<VecX> PlannedMotion::ptp_joints(const RobotModel& model, const InverseKinematics& ik,
+                                              const MotionSpec& spec, int index, const VecX& q_start,
+                                              const PlannerSettings& settings,
+                                              std::vector<RcsMessage>& messages) {
+  return ptp_target({model, ik, spec, index, settings, messages, 1.0}, q_start);
 }
 
 std::optional<CartesianMotion> PlannedMotion::geometry(const RobotModel& model, const InverseKinematics& ik,
@@ -330,6 +338,12 @@ std::optional<CartesianMotion> PlannedMotion::geometry(const RobotModel& model, 
 }
 
 double PlannedMotion::axis_fraction(int k, bool left) const {
+  // Known by its samples (a joint chain's last PTP, each axis on one line): the path's own fraction, as
+  // its first sample here is where the motion left the blend before, not its start.
+  if (!path_left_.empty() && length_ > 0) {
+    const double f = path_left_[k] / length_;
+    return left ? f : 1 - f;
+  }
   double f = 0;
   const VecX &q0 = samples_.front().q, &q1 = samples_.back().q, &q = samples_[k].q;
   for (Eigen::Index i = 0; i < q.size(); ++i) {

@@ -46,11 +46,18 @@ class PlannedMotion {
                                                  const PlannerSettings& settings,
                                                  std::vector<RcsMessage>& messages);
 
-  // A motion known only by its samples (k = 0 its start, local times k·ipo) and the path left at each [m]:
-  // the last motion of a look-ahead chain that flies by into a motion the chain cannot take (PTP, ramp),
-  // for the superposition fly-by. No Cartesian geometry: it blends in joint space, C_DIS on path_left.
+  // A PTP's target joints (IK with Status/Turn for a pose, the position limits), checked as plan() checks
+  // them: the look-ahead's joint chain plans the motion itself.
+  static std::optional<VecX> ptp_joints(const RobotModel& model, const InverseKinematics& ik,
+                                        const MotionSpec& spec, int index, const VecX& q_start,
+                                        const PlannerSettings& settings, std::vector<RcsMessage>& messages);
+
+  // A motion known only by its samples (k = 0 its start, local times k·ipo), the path left at each and
+  // its whole path length [m; a joint chain: rad]: the last motion of a look-ahead chain that flies by
+  // into a motion the chain cannot take, for the superposition fly-by. No Cartesian geometry: it blends in
+  // joint space, C_DIS on path_left, C_PTP on path_left / length.
   static PlannedMotion from_samples(const MotionSpec& spec, int index, std::vector<IpoSample> samples,
-                                    std::vector<double> path_left);
+                                    std::vector<double> path_left, double length);
   // The path left at sample k of a motion known by its samples (from_samples); -1 otherwise.
   double path_left(int k) const { return path_left_.empty() ? -1.0 : path_left_[k]; }
 
@@ -71,6 +78,7 @@ class PlannedMotion {
   std::vector<IpoSample> samples_;
   std::optional<CartesianMotion> cart_;
   std::vector<double> path_left_;  // from_samples only
+  double length_ = 0;              // from_samples only
   double axis_fraction(int k, bool left) const;
 };
 

@@ -21,7 +21,7 @@
 // it prints on failure (with a one-line-per-motion summary, the messages and the timing), so
 // `rds plan --model models/puma560.json --program case.json` replays it exactly. Environment:
 //   RDS_RANDOM_CHAINS=N          cases per TEST (defaults below, sized for scripts/test.sh's sanitizers)
-//   RDS_RANDOM_CHAINS_CASE=i     only case i
+//   RDS_RANDOM_CHAINS_CASE=i     only case i, its program printed whether it passes or not
 //   RDS_RANDOM_CHAINS_PROGRAM=f  check the program in file f instead of random ones
 //   RDS_RANDOM_CHAINS_MINIMIZE=c drop motions / fly-bys of each failing case while check c still fails,
 //                                and print the smallest program (check names as in the failure lines)
@@ -81,6 +81,7 @@ const std::set<std::string> kKnownDefects = {"joint C2 (acceleration change per 
 constexpr double kKnownDefectRate = 0.005;
 
 constexpr int kSmoothCases = kSanitized ? 80 : 500, kMixedCases = kSanitized ? 160 : 1000;
+constexpr int kPtpCases = kSanitized ? 100 : 600;
 
 using namespace test::random_chains;  // NOLINT(google-build-using-namespace): the test's own helpers
 
@@ -217,6 +218,9 @@ class RandomChainTest : public test::RcsTest {
     }
     if (const char* check = std::getenv("RDS_RANDOM_CHAINS_MINIMIZE"); check && !c.fails.empty())
       minimize(c, check);
+    if (family == Family::SmoothPtp) compare_with_superposition(c, mine);
+    if (env_int("RDS_RANDOM_CHAINS_CASE", -1) == index)  // the one case asked for: its program, pass or fail
+      std::cout << describe(c.json) << "  program: " << c.json.dump() << "\n";
     mine.samples += static_cast<long>(c.r.samples.size());
     for (const RcsMessage& msg : c.r.messages) mine.messages[std::to_string(static_cast<int>(msg.code))]++;
     stats.merge(mine, c.fails.empty());
@@ -245,6 +249,24 @@ class RandomChainTest : public test::RcsTest {
       std::cout << "known defect only: " << s.str();
     else
       ADD_FAILURE() << s.str();
+  }
+
+  // The joint chain's cycle time against the same program flown by superposition (depth 0): summed, and
+  // the worst ratio (recorded; the look-ahead lowers the speed at sharp joint-space corners where the
+  // superposition lets the axes' accelerations add up).
+  void compare_with_superposition(const Case& c, Stats& mine) const {
+    if (!c.r.ok || c.program.settings.lookahead_depth == 0) return;
+    Program p = c.program;
+    p.settings.lookahead_depth = 0;
+    const PlanResult r0 = plan_program(m, p);
+    if (!r0.ok) return;
+    mine.totals["cycle time [s]: joint look-ahead"] += c.r.duration();
+    mine.totals["cycle time [s]: superposition (depth 0)"] += r0.duration();
+    const auto where = [&] { return "case " + std::to_string(c.index); };
+    mine.see("cycle time: joint look-ahead / superposition (recorded)", c.r.duration() / r0.duration(),
+             where);
+    mine.see("cycle time: superposition / joint look-ahead (recorded)", r0.duration() / c.r.duration(),
+             where);
   }
 
   // ---- no crash, no NaN, one sample per cycle, messages as documented
@@ -462,8 +484,9 @@ class RandomChainTest : public test::RcsTest {
     for (const Info& f : in)
       stats.motions[std::string(to_string(f.spec->type)) + (f.chain ? " (chain)" : "")]++;
     for (const Info& f : in)
-      if (f.chain && (!f.cart || f.joint_ori || f.spec->speeds.planner != ProfileKind::Smooth ||
-                      c.program.settings.lookahead_depth == 0))
+      if (f.chain &&
+          ((!f.cart && f.spec->type != MotionType::Ptp) || f.joint_ori ||
+           f.spec->speeds.planner != ProfileKind::Smooth || c.program.settings.lookahead_depth == 0))
         c.fail("chain", "a look-ahead junction at a motion the look-ahead does not take");
     // The messages describe the plan that runs: 107 comes from the look-ahead, 101 from a motion planned
     // whole (a one-motion chain dissolved into a superposition fly-by must not keep its chain's warnings).
@@ -735,8 +758,9 @@ class RandomChainTest : public test::RcsTest {
       const long k = std::lround(t / ipo);
       return k >= 0 && k < static_cast<long>(r.samples.size()) ? &r.samples[k] : nullptr;
     };
-    constexpr double kOn = 1e-9;     // [m] / [rad]: on a path
-    std::vector<double> zone(n, 0);  // the Cartesian zone radius of each junction that flies by (0: none)
+    constexpr double kOn = 1e-9;  // [m] / [rad]: on a path
+    // The zone radius of each junction that flies by (0: none): Cartesian [m]; a joint chain's [rad].
+    std::vector<double> zone(n, 0);
     for (int j = 0; j < n; ++j) {
       const Info& A = in[j];
       const MotionTiming& tA = r.timing[j];
@@ -763,6 +787,16 @@ class RandomChainTest : public test::RcsTest {
       const Vec3 P = A.corner;
       if (A.chain && B.chain) {  // the look-ahead's contour
         stats.flybys["chain " + kind]++;
+        if (A.spec->type == MotionType::Ptp || B.spec->type == MotionType::Ptp) {  // a joint chain
+          if (!ap.ptp_fraction || A.spec->type != B.spec->type) {
+            c.fail("fly-by", name + ": a look-ahead junction of a PTP without C_PTP or with a LIN/CIRC");
+            continue;
+          }
+          // Its zone: C_PTP/2 of the shorter motion's joint distance (Euclidean) [rad].
+          zone[j] =
+              *ap.ptp_fraction / 2 * std::min((A.q_end - A.q_start).norm(), (B.q_end - B.q_start).norm());
+          continue;
+        }
         if (!ap.dis_m) {
           c.fail("fly-by", name + ": a look-ahead junction without C_DIS");
           continue;
@@ -879,7 +913,26 @@ class RandomChainTest : public test::RcsTest {
       const Info& A = in[j - 1];
       if (A.cart && A.path.distance(x) <= kOn) continue;
       const bool cartesian_blend = A.cart && f.cart && !A.joint_ori && !f.joint_ori;
-      if (cartesian_blend) {
+      if (A.chain && f.chain && !A.cart && !f.cart) {
+        // A joint chain's blend (JointBlend): each axis within d·max(|u_A|, |u_B|) of the corner, which
+        // is within C_PTP/2 of each motion's distance on that axis.
+        const double d = zone[j - 1];
+        const VecX uA = (A.q_end - A.q_start).normalized(), uB = (f.q_end - f.q_start).normalized();
+        double worst = 0;
+        for (int i = 0; i < m->nq; ++i) {
+          const double bound = d * std::max(std::fabs(uA[i]), std::fabs(uB[i]));
+          worst = std::max(worst, std::fabs(s.q[i] - A.q_end[i]) / std::max(bound, 1e-300));
+          if (std::fabs(s.q[i] - A.q_end[i]) > bound + 1e-9)
+            c.fail("fly-by zone", "t = " + num(s.t, 6) + " in the joint blend into motion " +
+                                      std::to_string(j + 1) + ": " + m->joint_names[i] + " " +
+                                      num(std::fabs(s.q[i] - A.q_end[i]), 6) + " rad from the corner, over " +
+                                      num(bound, 6));
+        }
+        stats.see("fly-by: joint chain, axis from the corner / zone bound", worst, [&] {
+          return "case " + std::to_string(c.index) + " t = " + num(s.t, 6) + " motion " +
+                 std::to_string(j + 1);
+        });
+      } else if (cartesian_blend) {
         const double e = (x - A.corner).norm();
         stats.see("fly-by: distance from the corner / zone", e / zone[j - 1], [&] {
           return "case " + std::to_string(c.index) + " t = " + num(s.t, 6) + " motion " +
@@ -919,6 +972,14 @@ TEST_F(RandomChainTest, SmoothLinCircChainsKeepEveryLimitStopAndZone) {
 TEST_F(RandomChainTest, MixedProgramsKeepEveryLimitStopAndCriterion) {
   Stats stats;
   run_cases(Family::Mixed, kSeed, kMixedCases, stats);
+}
+
+// Smooth PTP chains (the joint-space look-ahead): 3–8 PTPs, C_PTP 10–100 % on most, random targets,
+// straight on in joint space, reversals, short steps, depth 1–5; each also planned by superposition for
+// the cycle-time comparison.
+TEST_F(RandomChainTest, SmoothPtpChainsKeepEveryLimitStopAndZone) {
+  Stats stats;
+  run_cases(Family::SmoothPtp, kSeed + 2000000, kPtpCases, stats);
 }
 
 }  // namespace

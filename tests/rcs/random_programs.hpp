@@ -113,6 +113,7 @@ struct Stats {
   int known_cases = 0;  // failing only checks of kKnownDefects
   long samples = 0, exact_stops = 0, chain_samples = 0;
   std::map<std::string, int> refusals, motions, flybys, messages, failures;
+  std::map<std::string, double> totals;               // summed figures (cycle times), printed
   std::map<std::string, Worst> worst, worst_passing;  // over all cases / over the cases that pass
   double seconds = 0, plan_seconds = 0;
 
@@ -129,6 +130,7 @@ struct Stats {
       for (const auto& [k, n] : from) to[k] += n;
     };
     add(refusals, c.refusals), add(motions, c.motions), add(flybys, c.flybys), add(messages, c.messages);
+    for (const auto& [k, x] : c.totals) totals[k] += x;
     for (const auto& [k, w] : c.worst) {
       if (w.ratio > worst[k].ratio) worst[k] = w;
       if (passing && w.ratio > worst_passing[k].ratio) worst_passing[k] = w;
@@ -138,7 +140,7 @@ struct Stats {
     std::ostringstream s;
     s << cases << " cases, " << plans << " plans (" << num(1e3 * seconds / std::max(1, cases), 3)
       << " ms per case, " << num(1e3 * plan_seconds / std::max(1, cases), 3) << " of them planning), "
-      << samples << " samples (" << chain_samples << " in look-ahead chains), " << exact_stops
+      << samples << " samples (" << chain_samples << " in Cartesian look-ahead chains), " << exact_stops
       << " exact stops; " << refused_cases << " cases still refused after retries\n";
     auto list = [&](const char* what, const std::map<std::string, int>& m) {
       s << "  " << what << ":";
@@ -150,6 +152,7 @@ struct Stats {
     list("messages", messages);
     list("refusals (retried)", refusals);
     if (!failures.empty()) list("FAILURES by check", failures);
+    for (const auto& [k, x] : totals) s << "  " << k << ": " << num(x, 6) << "\n";
     for (const auto* m : {&worst, &worst_passing}) {
       s << "  worst value/limit per check, over " << (m == &worst ? "all cases" : "the cases that pass")
         << ":\n";
@@ -178,7 +181,9 @@ struct Peak {
 // few LINs far out of the box (not even the target), which the planner may refuse: the test retries those.
 // LINs also continue the path at a gentle angle, turn sharply, go straight back or are short; a CIRC is
 // tangent to the path it continues (R 20–150 mm) or runs through random points.
-enum class Family { SmoothLinCirc, Mixed };
+// SmoothPtp: smooth PTPs only, C_PTP on most — the joint-space look-ahead chain: random targets in the box,
+// continuations along the joint direction arriving (collinear in joint space), reversals, short steps.
+enum class Family { SmoothLinCirc, Mixed, SmoothPtp };
 
 class Generator {
  public:
@@ -220,6 +225,7 @@ class Generator {
     VecX q;    // joints at the motion's start (as the IK resolves its end)
     Iso3 X;    // TCP there
     Vec3 dir;  // the direction the path arrives with (0: at rest from a PTP / the start)
+    VecX dq;   // the joint step of the PTP arriving (empty: none)
   };
   double uniform(double lo = 0, double hi = 1) {
     return std::uniform_real_distribution<double>(lo, hi)(rng_);
@@ -292,7 +298,7 @@ class Generator {
     if (last) return;
     const double r = uniform();
     if (type == "PTP") {
-      if (r < 0.6) j["approx"]["ptp_pct"] = pick(10, 100);
+      if (r < (family_ == Family::SmoothPtp ? 0.85 : 0.6)) j["approx"]["ptp_pct"] = pick(10, 100);
     } else if (family_ == Family::SmoothLinCirc) {
       if (r < 0.85) j["approx"]["dis_m"] = uniform(0.002, 0.03);
     } else if (r < 0.45) {
@@ -310,7 +316,7 @@ class Generator {
     const State s = states_[k];
     const bool last = k == n, mixed = family_ == Family::Mixed;
     std::string type = "PTP";
-    if (k > 0) {
+    if (k > 0 && family_ != Family::SmoothPtp) {
       const double r = uniform();
       if (!mixed)
         type = r < 0.65 ? "LIN" : "CIRC";
@@ -334,6 +340,25 @@ class Generator {
         states_.push_back({q0_, tcp_in_world(m_, q0_), Vec3::Zero()});
         return;
       }
+      if (type == "PTP" && family_ == Family::SmoothPtp && k > 0 && s.dq.size() && uniform() < 0.35) {
+        // Along the joint direction arriving (λ > 0: straight on, the look-ahead keeps the speed; λ < 0:
+        // back), within the joint limits.
+        const double r = uniform();
+        const double lambda = r < 0.6 ? uniform(0.2, 1.5) : r < 0.8 ? uniform(-1, -0.2) : uniform(0.02, 0.1);
+        const VecX q1 = s.q + lambda * s.dq;
+        bool within = true;
+        for (int i = 0; i < m_.nq; ++i)
+          within = within && q1[i] > m_.limits[i].q_min + 1e-3 && q1[i] < m_.limits[i].q_max - 1e-3;
+        if (!within) continue;
+        Json q = Json::array();
+        for (int i = 0; i < m_.nq; ++i) q.push_back(q1[i] * kRadToDeg);
+        j["joints_deg"] = q;
+        speeds(j, false);
+        approx(j, type, last);
+        motions_.push_back(j);
+        states_.push_back({q1, tcp_in_world(m_, q1), Vec3::Zero(), q1 - s.q});
+        return;
+      }
       if (type == "PTP") {
         const Iso3 X = pose_from_xyz_abc_deg(
             in_box(), abc0_ + Vec3(uniform(-12, 12), uniform(-12, 12), uniform(-12, 12)));
@@ -355,9 +380,9 @@ class Generator {
                        {"turn", sol.turn}};
         }
         speeds(j, false);
-        if (k > 0 || mixed) approx(j, type, last);
+        if (k > 0 || family_ != Family::SmoothLinCirc) approx(j, type, last);
         motions_.push_back(j);
-        states_.push_back({sol.q, tcp_in_world(m_, sol.q), Vec3::Zero()});
+        states_.push_back({sol.q, tcp_in_world(m_, sol.q), Vec3::Zero(), sol.q - s.q});
         return;
       }
       const Vec3 p0 = s.X.translation();
