@@ -82,6 +82,25 @@ struct Scene {
     }
     return out;
   }
+  // 10 smooth PTPs with C_PTP 80 % along a gently bending joint path (steps of 6–8° on A1–A6, A1 and A5
+  // turning by ±0.3° from one step to the next): a joint-space look-ahead chain.
+  std::vector<MotionSpec> ptp10() const {
+    std::vector<MotionSpec> out;
+    VecX q = q0;
+    for (int k = 0; k < 10; ++k) {
+      const double bend = (k % 2 ? 0.3 : -0.3) * kDegToRad;
+      VecX step(6);
+      step << 6 * kDegToRad + bend, -2 * kDegToRad, 4 * kDegToRad, 8 * kDegToRad, -4 * kDegToRad - bend,
+          6 * kDegToRad;
+      q += step;
+      MotionSpec s;
+      s.type = MotionType::Ptp;
+      s.target.q = q;
+      if (k < 9) s.approx = Approx::ptp(0.8);
+      out.push_back(s);
+    }
+    return out;
+  }
 };
 
 Scene& scene() {
@@ -459,6 +478,12 @@ Program chain20(int depth) {
   return p;
 }
 
+Program ptp10(int depth) {
+  Program p = chain20(depth);
+  p.motions = scene().ptp10();
+  return p;
+}
+
 BENCHMARK_DEFINE_F(RobotFixture, rcs_program_puma_corner_depth0)(benchmark::State& state) {
   plan_program_bench(state, puma_corner(0));
 }
@@ -470,6 +495,12 @@ BENCHMARK_DEFINE_F(RobotFixture, rcs_program_chain20_depth0)(benchmark::State& s
 }
 BENCHMARK_DEFINE_F(RobotFixture, rcs_program_chain20_depth3)(benchmark::State& state) {
   plan_program_bench(state, chain20(3));
+}
+BENCHMARK_DEFINE_F(RobotFixture, rcs_program_ptp10_depth0)(benchmark::State& state) {
+  plan_program_bench(state, ptp10(0));
+}
+BENCHMARK_DEFINE_F(RobotFixture, rcs_program_ptp10_depth3)(benchmark::State& state) {
+  plan_program_bench(state, ptp10(3));
 }
 
 BENCHMARK_REGISTER_F(RobotFixture, rcs_ptp_profiles_6_axes)->Apply(configure);
@@ -492,6 +523,8 @@ BENCHMARK_REGISTER_F(RobotFixture, rcs_program_puma_corner_depth0)->Apply(config
 BENCHMARK_REGISTER_F(RobotFixture, rcs_program_puma_corner_depth3)->Apply(configure);
 BENCHMARK_REGISTER_F(RobotFixture, rcs_program_chain20_depth0)->Apply(configure);
 BENCHMARK_REGISTER_F(RobotFixture, rcs_program_chain20_depth3)->Apply(configure);
+BENCHMARK_REGISTER_F(RobotFixture, rcs_program_ptp10_depth0)->Apply(configure);
+BENCHMARK_REGISTER_F(RobotFixture, rcs_program_ptp10_depth3)->Apply(configure);
 
 }  // namespace rds::bench
 
@@ -529,5 +562,9 @@ int main(int argc, char** argv) {
                      NAN, NAN},
           Comparison{"program chain20 (20 LINs, C_DIS), lookahead_depth 3", "rcs_program_chain20_depth3", "",
                      NAN, NAN},
+          Comparison{"program ptp10 (10 PTPs, C_PTP), lookahead_depth 0", "rcs_program_ptp10_depth0", "", NAN,
+                     NAN},
+          Comparison{"program ptp10 (10 PTPs, C_PTP), lookahead_depth 3", "rcs_program_ptp10_depth3", "", NAN,
+                     NAN},
       });
 }

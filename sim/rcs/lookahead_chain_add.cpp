@@ -24,8 +24,9 @@ namespace {
 
 constexpr double kProbeScale = 0.05;  // [m of path per probe "second"]: the sampler's ±1 ms is ±0.05 mm
 constexpr double kSharpCorner = 0.5;  // a first blend slower than this × programmed: superposition instead
-// … and any joint blend: of 0.3 … 1.0, 0.9 gave the random PTP chains their shortest summed cycle time
-// (600 cases: 1.7 % below the superposition's, 0.5: 0.7 %, 0.3: 3.6 % above it).
+// … and any joint blend. Against the programmed speed, 0.9 of 0.3 … 1.0 gave the random PTP chains their
+// shortest summed cycle time (600 cases: 1.7 % below the superposition's; 0.5: 0.7 % below, 0.3: 3.6 %
+// above); against the speed the PTPs reach alone (v_geometry, now) 3000 cases: 1.65 % below.
 constexpr double kSharpJointCorner = 0.9;
 
 using PoseAt = std::function<Iso3(double s)>;
@@ -315,9 +316,13 @@ LookaheadChain::Added LookaheadChain::prepare_joints(const MotionSpec& spec, int
   }
   // The line: each axis at |u_k| of the path speed, acceleration and jerk.
   Probe line{m.u.cwiseAbs(), VecX::Zero(n), VecX::Zero(n), *q_target, {}};
-  m.v_max = m.v_geometry = line.speed(m.axes, model_.joint_names).v;
+  m.v_max = line.speed(m.axes, model_.joint_names).v;
   m.path = line.path_limits(m.axes, m.v_max);
   m.path_open = {0, m.path.a, m.path.j / 2};
+  // What a corner is sharp against: the speed this PTP reaches on its own, planned whole for a fly-by
+  // (rest to rest, half its jerk) — the superposition's pace. A short PTP never reaches v_max.
+  m.v_geometry = Profile::reachable_speed(ProfileKind::Smooth, m.length / 2, {0, 0},
+                                          {m.v_max, m.path_open.a, m.path_open.j});
   m.cartesian = m.path;
   c.body.cap(m.v_max, "");
   c.q_end = *q_target;

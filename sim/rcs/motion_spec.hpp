@@ -72,8 +72,9 @@ struct PlannerSettings {
   double override_speed = 1.0;  // speed override [0.01, 1]: uniform time scaling, path kept
   double override_acc = 1.0;    // acceleration (and jerk) override [0.01, 1]
   bool strict = false;          // errors instead of the controller's adaptations (paper's RCS module)
-  // Look-ahead (smooth planner, LIN/CIRC chains with C_DIS): the motions known ahead of the one being run,
-  // within which the robot can always stop (KUKA's advance run); 0 turns it off (fly-by by superposition).
+  // Look-ahead (smooth planner: LIN/CIRC chains with C_DIS, PTP chains with C_PTP): the motions known ahead
+  // of the one being run, within which the robot can always stop (KUKA's advance run); 0 turns it off (fly-by
+  // by superposition).
   int lookahead_depth = 3;
   static constexpr int kMaxLookaheadDepth = 5;
   // Budgets, checked before the work (error 210 names them): the IPO cycles one motion may last (an hour at
