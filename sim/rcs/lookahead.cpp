@@ -36,8 +36,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "sim/rcs/messages.hpp"
@@ -134,46 +136,18 @@ Expected<Profile> group_profile(const Chain& c, const Group& g, double v_in, dou
   return Profile::between(c.kind, length(c, g), {v_in, 0}, {v_out, 0}, g.limits());
 }
 
-// The time at which the profile has covered s (its position is non-decreasing): bisection to adjacent
-// doubles.
-double time_at(const Profile& p, double s) {
-  double lo = 0, hi = p.duration();
-  if (s <= 0) return lo;
-  for (int k = 0; k < 200; ++k) {
-    const double m = 0.5 * (lo + hi);
-    if (m <= lo || m >= hi) break;
-    (p.sample(m).p < s ? lo : hi) = m;
-  }
-  return hi;
-}
-
-// Highest speed on [ta, tb]. With a = 0 at both ends a group's speed rises (or falls) to its cruise speed,
-// cruises and changes monotonically to the end speed, so it is unimodal: the ends or a ternary search.
-double max_speed(const Profile& p, double ta, double tb) {
-  auto v = [&](double t) { return p.sample(t).v; };
-  double best = std::max(v(ta), v(tb)), a = ta, b = tb;
-  for (int k = 0; k < 100 && b > a; ++k) {
-    const double m1 = a + (b - a) / 3, m2 = b - (b - a) / 3;
-    if (v(m1) < v(m2))
-      a = m1;
-    else
-      b = m2;
-  }
-  return std::max(best, v(0.5 * (a + b)));
-}
-
 // A merged group keeps the junction limits it passes and the v_max of its slower segments. Fills the speeds
 // at its interior junctions.
 bool keeps_limits(const Chain& c, const ChainGroup& g, std::vector<double>& junction_v) {
   const Profile& p = g.profile;
   for (int k = g.first; k < g.last; ++k) {
-    junction_v[k] = p.sample(time_at(p, c.s[k + 1] - g.s0)).v;
+    junction_v[k] = p.sample(p.time_at_position(c.s[k + 1] - g.s0)).v;
     if (junction_v[k] > c.jl[k] * (1 + kTol)) return false;
   }
   for (int k = g.first; k <= g.last; ++k) {
     if (c.seg[k].v_max >= g.v_max) continue;  // the profile's own limit covers it
-    const double ta = time_at(p, c.s[k] - g.s0), tb = time_at(p, c.s[k + 1] - g.s0);
-    if (max_speed(p, ta, tb) > c.seg[k].v_max * (1 + kTol)) return false;
+    const double ta = p.time_at_position(c.s[k] - g.s0), tb = p.time_at_position(c.s[k + 1] - g.s0);
+    if (p.max_speed(ta, tb) > c.seg[k].v_max * (1 + kTol)) return false;
   }
   return true;
 }
@@ -191,7 +165,36 @@ struct Attempt {
   std::vector<bool> slack;
 };
 
-Expected<Attempt> build(const Chain& c, const std::vector<Group>& gs) {
+// The groups already planned in this plan_chain call, by group and boundary speeds: a merge changes a few
+// groups and the speeds next to them, so a re-build finds most of its profiles (and their limit checks)
+// here instead of planning them again — which made a re-plan cost ~2 ms of IPO time.
+struct GroupPlan {
+  std::optional<Profile> profile;  // nullopt: no profile (its error in `error`)
+  std::string error;
+  bool keeps = false;              // keeps_limits
+  std::vector<double> junction_v;  // its interior junctions' speeds (first .. last − 1)
+};
+using GroupKey = std::tuple<int, int, double, double, double, double, double>;
+using GroupCache = std::map<GroupKey, GroupPlan>;
+
+const GroupPlan& plan_group(const Chain& c, const Group& g, double v_in, double v_out, GroupCache& cache) {
+  const GroupKey key{g.first, g.last, g.v_max, g.a, g.j, v_in, v_out};
+  if (const auto it = cache.find(key); it != cache.end()) return it->second;
+  GroupPlan gp;
+  Expected<Profile> p = group_profile(c, g, v_in, v_out);
+  if (!p) {
+    gp.error = p.error();
+  } else {
+    ChainGroup cg{g.first, g.last, g.v_max, g.a, g.j, c.s[g.first], 0, std::move(p).value()};
+    std::vector<double> jv(c.seg.size() - 1, 0.0);
+    gp.keeps = keeps_limits(c, cg, jv);
+    gp.junction_v.assign(jv.begin() + g.first, jv.begin() + g.last);
+    gp.profile = std::move(cg.profile);
+  }
+  return cache.emplace(key, std::move(gp)).first->second;
+}
+
+Expected<Attempt> build(const Chain& c, const std::vector<Group>& gs, GroupCache& cache) {
   Speeds sp = caps(c, gs);
   const double v_stop = std::min(gs[0].v_max, backward_pass(c, gs, sp));
   if (c.v_start > v_stop) return Error{too_fast(c.v_start, v_stop)};
@@ -202,13 +205,13 @@ Expected<Attempt> build(const Chain& c, const std::vector<Group>& gs) {
   plan.junction_v.assign(c.seg.size() - 1, 0.0);
   double t0 = 0;
   for (size_t g = 0; g < gs.size(); ++g) {
-    Expected<Profile> p = group_profile(c, gs[g], sp.v[g], sp.v[g + 1]);
-    if (!p)
+    const GroupPlan& gp = plan_group(c, gs[g], sp.v[g], sp.v[g + 1], cache);
+    if (!gp.profile)
       return Error{"look-ahead: segments " + std::to_string(gs[g].first) + ".." + std::to_string(gs[g].last) +
-                   ": " + p.error()};
-    ChainGroup cg{gs[g].first, gs[g].last,       gs[g].v_max, gs[g].a,
-                  gs[g].j,     c.s[gs[g].first], t0,          std::move(p).value()};
-    if (!keeps_limits(c, cg, plan.junction_v)) return Error{"look-ahead: a merged profile breaks a limit"};
+                   ": " + gp.error};
+    if (!gp.keeps) return Error{"look-ahead: a merged profile breaks a limit"};
+    ChainGroup cg{gs[g].first, gs[g].last, gs[g].v_max, gs[g].a, gs[g].j, c.s[gs[g].first], t0, *gp.profile};
+    std::copy(gp.junction_v.begin(), gp.junction_v.end(), plan.junction_v.begin() + gs[g].first);
     if (g > 0) plan.junction_v[gs[g].first - 1] = sp.v[g];
     t0 += cg.profile.duration();
     plan.groups.push_back(std::move(cg));
@@ -228,14 +231,14 @@ std::vector<Group> merged(const std::vector<Group>& gs, size_t b, double v_max) 
 
 // Merges the groups at boundary b under the faster of the two v_max choices that keeps every limit and
 // does not slow the chain down; false (nothing changed) if neither does.
-bool try_merge(const Chain& c, std::vector<Group>& gs, Attempt& cur, size_t b) {
+bool try_merge(const Chain& c, std::vector<Group>& gs, Attempt& cur, size_t b, GroupCache& cache) {
   const double va = gs[b - 1].v_max, vb = gs[b].v_max;
   std::optional<std::pair<std::vector<Group>, Attempt>> best;
   std::vector<double> choices{std::max(va, vb)};
   if (va != vb) choices.push_back(std::min(va, vb));
   for (double v_max : choices) {
     std::vector<Group> candidate = merged(gs, b, v_max);
-    Expected<Attempt> at = build(c, candidate);
+    Expected<Attempt> at = build(c, candidate, cache);
     if (!at) continue;
     const double t = at->plan.duration();
     if (t > cur.plan.duration() * (1 + kTol)) continue;
@@ -320,7 +323,8 @@ Expected<ChainPlan> plan_chain(ProfileKind kind, const std::vector<ChainSegment>
                  " outside [0, v_max of segment 0 = " + format_text("%.6g", segments[0].v_max) + "]"};
   const Chain c = make_chain(kind, segments, junction_limit, v_start, path_limits);
   std::vector<Group> gs = initial_groups(c);
-  Expected<Attempt> first = build(c, gs);
+  GroupCache cache;
+  Expected<Attempt> first = build(c, gs, cache);
   const std::string why = first ? std::string() : first.error();
   // A start too fast to brake with a = 0 at the first breakpoints can still be slowed by one profile over
   // the first groups (a plan in force, replaced at an instant with a = 0, brakes through them): merge
@@ -328,10 +332,10 @@ Expected<ChainPlan> plan_chain(ProfileKind kind, const std::vector<ChainSegment>
   while (!first && gs.size() > 1) {
     const double va = gs[0].v_max, vb = gs[1].v_max;
     std::vector<Group> wide = merged(gs, 1, std::max(va, vb));
-    first = build(c, wide);
+    first = build(c, wide, cache);
     if (!first && va != vb && std::min(va, vb) >= v_start) {
       std::vector<Group> narrow = merged(gs, 1, std::min(va, vb));
-      if (Expected<Attempt> at = build(c, narrow)) first = std::move(at), wide = std::move(narrow);
+      if (Expected<Attempt> at = build(c, narrow, cache)) first = std::move(at), wide = std::move(narrow);
     }
     gs = std::move(wide);
   }
@@ -342,7 +346,7 @@ Expected<ChainPlan> plan_chain(ProfileKind kind, const std::vector<ChainSegment>
     size_t b = 1;
     while (b < gs.size() && !(cur.slack[b] && !kept[gs[b - 1].last])) ++b;
     if (b >= gs.size()) break;
-    if (!try_merge(c, gs, cur, b)) kept[gs[b - 1].last] = true;
+    if (!try_merge(c, gs, cur, b, cache)) kept[gs[b - 1].last] = true;
   }
   return std::move(cur.plan);
 }

@@ -104,4 +104,51 @@ MotionSample Profile::sample(double t) const {
   return {sign_ * s.p, sign_ * s.v * k1, sign_ * s.a * k1 * k1, sign_ * s.j * k1 * k1 * k1};
 }
 
+double Profile::time_at_position(double p) const {
+  p = std::fabs(p);
+  if (count_ == 0 || p <= 0) return 0;
+  if (p >= length_) return duration();
+  double t0 = 0;
+  int k = 0;
+  while (k < count_ - 1 && pieces_[k + 1].p0 <= p) t0 += pieces_[k++].duration;
+  const Piece& q = pieces_[k];
+  auto at = [&q](double tau) {
+    return q.p0 + q.v0 * tau + q.a0 * tau * tau / 2 + q.jerk * tau * tau * tau / 6;
+  };
+  auto speed = [&q](double tau) { return q.v0 + q.a0 * tau + q.jerk * tau * tau / 2; };
+  // at() is non-decreasing on the piece: Newton inside a shrinking bracket (bisection where a step leaves
+  // it or the speed is 0), until the position is within 1e-15 of p or the bracket two adjacent doubles.
+  double lo = 0, hi = q.duration, tau = 0.5 * (lo + hi);
+  for (int i = 0; i < 200; ++i) {
+    const double f = at(tau) - p;
+    if (std::fabs(f) <= 1e-15 * (1 + p)) return (t0 + tau) * scale_;
+    (f < 0 ? lo : hi) = tau;
+    const double v = speed(tau);
+    double next = v > 0 ? tau - f / v : lo;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (next <= lo || next >= hi) break;
+    tau = next;
+  }
+  return (t0 + hi) * scale_;
+}
+
+double Profile::max_speed(double ta, double tb) const {
+  if (count_ == 0) return std::fabs(v_end_);
+  const double a = std::clamp(ta / scale_, 0.0, duration_), b = std::clamp(tb / scale_, a, duration_);
+  double best = std::max(std::fabs(sample(ta).v), std::fabs(sample(tb).v)) * scale_;  // unscaled
+  double t0 = 0;
+  for (int k = 0; k < count_; t0 += pieces_[k++].duration) {
+    const Piece& q = pieces_[k];
+    const double lo = std::max(a, t0), hi = std::min(b, t0 + q.duration);
+    if (lo > hi) continue;
+    auto v = [&q](double tau) { return q.v0 + q.a0 * tau + q.jerk * tau * tau / 2; };
+    best = std::max({best, std::fabs(v(lo - t0)), std::fabs(v(hi - t0))});
+    if (q.jerk != 0) {  // a = a0 + j·τ = 0 inside
+      const double tau = -q.a0 / q.jerk;
+      if (tau > lo - t0 && tau < hi - t0) best = std::max(best, std::fabs(v(tau)));
+    }
+  }
+  return best / scale_;
+}
+
 }  // namespace rds

@@ -99,6 +99,11 @@ class Profile {
   double next_zero_acceleration(double t) const;
   // State at time t ∈ [0, duration()] (clamped outside).
   MotionSample sample(double t) const;
+  // For a profile whose position never goes back (v ≥ 0 throughout, as the look-ahead's are): the earliest
+  // time at which |position| reaches p ∈ [0, |distance|] (to adjacent doubles, within its piece), and the
+  // largest |speed| over [ta, tb] (exact: a piece's speed is quadratic, so its ends and where a = 0).
+  double time_at_position(double p) const;
+  double max_speed(double ta, double tb) const;
 
  private:
   struct Piece {

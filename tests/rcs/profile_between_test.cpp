@@ -80,6 +80,39 @@ double brute_force(ProfileKind kind, double D, const BoundaryState& s0, const Bo
   return best;
 }
 
+TEST(ProfileBetween, TimeAtPositionAndMaxSpeedAgreeWithDenseSampling) {
+  // The look-ahead's two queries on a profile (lookahead.cpp's limit checks of a merged group): the time a
+  // position is reached, and the largest speed over a time window — against sampling every 10 µs, on
+  // random between() and stretched rest-to-rest profiles.
+  std::mt19937 rng(9283);
+  auto u = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  const ProfileLimits lim{1.0, 2.0, 20.0};
+  int checked = 0;
+  for (int n = 0; n < 100; ++n) {
+    auto made = n % 3 == 0 ? Expected<Profile>(Profile::rest_to_rest(ProfileKind::Smooth, u(0.01, 2), lim))
+                           : Profile::between(ProfileKind::Smooth, u(0.01, 2), {u(0, 1), u(-1, 1)},
+                                              {u(0, 1), u(-1, 1)}, lim);
+    if (!made) continue;
+    Profile p = std::move(made).value();
+    if (n % 3 == 0) p.stretch_to(p.duration() * u(1, 2));
+    const double T = p.duration();
+    for (int k = 0; k < 5; ++k) {
+      const double t = u(0, T), s = p.sample(t).p;
+      const double back = p.time_at_position(s);
+      EXPECT_NEAR(p.sample(back).p, s, 1e-12) << n;
+      EXPECT_LE(back, t + 1e-9) << n;  // the earliest time (a rest in between may hold the position)
+      const double ta = u(0, T), tb = std::min(T, ta + u(0, T));
+      double dense = 0;
+      for (double x = ta; x <= tb; x += 1e-5) dense = std::max(dense, std::fabs(p.sample(x).v));
+      dense = std::max(dense, std::fabs(p.sample(tb).v));
+      EXPECT_GE(p.max_speed(ta, tb), dense - 1e-12) << n;
+      EXPECT_LE(p.max_speed(ta, tb), dense + 1e-6) << n;  // 10 µs sampling misses at most a·10 µs²-ish
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 150);
+}
+
 TEST(ProfileBetween, AtRestEqualsRestToRestInEveryRegime) {
   struct Regime {
     ProfileKind kind;
