@@ -5,8 +5,9 @@
 // ~5 mm (16 to 48 per body and per blend): at each, dq/ds and d²q/ds² by the sampler's central differences
 // over ±0.05 mm of path, and d³q/ds³ by the difference of d²q/ds² between neighbouring points; the largest
 // |q_s|, |q_ss|, |q_sss| of each axis over the points bound the piece (Probe::speed, path_limits;
-// plan_chain keeps each piece's own). With a 5 % margin: the probes are points, and the sampled use between
-// them is checked by the tests (tests/rcs/lookahead_random_test.cpp).
+// plan_chain keeps each piece's own). The (up to 3) intervals where d²q/ds² is largest or changes most get
+// three more points each, so that a peak between two points is seen. With a 5 % margin: the probes are
+// points, and the sampled use between them is checked by the tests (tests/rcs/lookahead_random_test.cpp).
 //
 // Along a joint chain (PTP) the bounds are exact (a line, and JointBlend's closed forms per blend part) and
 // use the motions' own axis limits (velocity, acceleration and jerk fractions, overrides) in full.
@@ -63,28 +64,63 @@ LookaheadChain::Probe LookaheadChain::probe(const RobotModel& model, const Inver
                                             const PoseAt& pose, double length, const VecX& seed) {
   Probe p;
   p.q_s = p.q_ss = p.q_sss = VecX::Zero(model.nq);
-  CartesianSampler sampler(model, ik, seed);
   const PoseFunction f = [&](double tau) { return pose(tau * kProbeScale); };
   const int n = std::clamp(static_cast<int>(std::ceil(length / 0.005)), 16, 48);
-  IpoSample out;
-  VecX q_ss_before;
+  const double h = length / n;
+  struct Point {
+    VecX q, q_ss;  // joints and signed d²q/ds² (for the differences)
+  };
+  // The differences at the piece's end reach past it (the pose holds there): its joints only.
+  auto at = [&](CartesianSampler& sampler, double s, Point& pt) -> std::optional<SampleFault> {
+    IpoSample out;
+    if (auto fault = sampler.sample(f, s / kProbeScale, out)) return fault;
+    pt = {out.q, out.qdd / (kProbeScale * kProbeScale)};
+    if (s >= length) return std::nullopt;
+    p.q_s = p.q_s.cwiseMax(out.qd.cwiseAbs() / kProbeScale);
+    p.q_ss = p.q_ss.cwiseMax(pt.q_ss.cwiseAbs());
+    return std::nullopt;
+  };
+  std::vector<Point> pts(n + 1);
+  CartesianSampler sampler(model, ik, seed);
   for (int i = 0; i <= n; ++i) {
-    const double s = i < n ? length * (i + 0.5) / n : length;  // interior points, then the end for its joints
-    if (auto fault = sampler.sample(f, s / kProbeScale, out)) {
+    const double s = i < n ? h * (i + 0.5) : length;  // interior points, then the end for its joints
+    if (auto fault = at(sampler, s, pts[i])) {
       const size_t cut = fault->what.rfind(" at t = ");
       if (cut != std::string::npos) fault->what.resize(cut);
       fault->what += format_text(" %.4g mm along the path", s * 1e3);
       p.fault = fault;
       return p;
     }
-    if (i == n) break;
-    const VecX q_ss = out.qdd / (kProbeScale * kProbeScale);  // signed, for the difference
-    p.q_s = p.q_s.cwiseMax(out.qd.cwiseAbs() / kProbeScale);
-    p.q_ss = p.q_ss.cwiseMax(q_ss.cwiseAbs());
-    if (i > 0) p.q_sss = p.q_sss.cwiseMax((q_ss - q_ss_before).cwiseAbs() / (length / n));
-    q_ss_before = q_ss;
+    if (i > 0 && i < n) p.q_sss = p.q_sss.cwiseMax((pts[i].q_ss - pts[i - 1].q_ss).cwiseAbs() / h);
   }
-  p.q_end = out.q;
+  p.q_end = pts[n].q;
+  // Near a singularity d²q/ds² can peak between two points and d³q/ds³ be missed by their difference (the
+  // random chains found joint jerk up to 2× its limit that way): the intervals with the largest change or
+  // size of d²q/ds² of any axis get three more points each, at h/4, and their differences.
+  const VecX peak_d = p.q_sss * h, peak = p.q_ss;
+  std::vector<std::pair<double, int>> score;  // (how close to an axis's largest, interval)
+  for (int i = 0; i + 1 < n; ++i) {
+    double x = 0;
+    for (int k = 0; k < model.nq; ++k) {
+      if (peak_d[k] > 0) x = std::max(x, std::fabs(pts[i + 1].q_ss[k] - pts[i].q_ss[k]) / peak_d[k]);
+      if (peak[k] > 0)
+        x = std::max(x, std::max(std::fabs(pts[i].q_ss[k]), std::fabs(pts[i + 1].q_ss[k])) / peak[k]);
+    }
+    if (x >= 0.5) score.emplace_back(-x, i);
+  }
+  std::sort(score.begin(), score.end());
+  constexpr int kRefined = 3;
+  for (size_t r = 0; r < score.size() && r < kRefined; ++r) {
+    const int i = score[r].second;
+    CartesianSampler local(model, ik, pts[i].q);
+    Point before = pts[i], pt;
+    bool ok = true;
+    for (int j = 1; j <= 3 && ok; ++j) {
+      ok = !at(local, h * (i + 0.5 + 0.25 * j), pt);  // a fault here shows again when the chain samples
+      if (ok) p.q_sss = p.q_sss.cwiseMax((pt.q_ss - before.q_ss).cwiseAbs() / (h / 4)), before = pt;
+    }
+    if (ok) p.q_sss = p.q_sss.cwiseMax((pts[i + 1].q_ss - before.q_ss).cwiseAbs() / (h / 4));
+  }
   return p;
 }
 

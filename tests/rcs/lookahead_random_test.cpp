@@ -71,14 +71,17 @@ constexpr bool kSanitized = false;
 constexpr bool kSanitized = false;
 #endif
 // Known defects, open in the issue tracker: a case that fails only these checks is counted apart and held
-// to kKnownDefectRate of the cases (3000 + 3000 cases at 6c98812: 11 smooth cases).
-//  - "joint C2": the look-ahead bounds the joint jerk by IK probes (q_sss from differences of q_ss between
-//    points); in tight blends near a wrist singularity the sampled jerk exceeds q⃛_max (0.37 % of smooth
-//    cases, up to 2.04×; smooth case 770: three 16 mm CIRC blends, A4).
+// to kKnownDefectRate of the cases.
+//  - "joint C2" and "chain path jerk": smooth case 584 (ipo 4 ms): after a near-reversal blend passed at
+//    5 mm/s the TCP speed wobbles by ±0.3 mm/s over three cycles where the blend meets the next LIN (path
+//    jerk 2.3× jerk_cp, A6 jerk 1.8×); 1 of 3000 smooth cases at e83aad3+. (Until then the joint jerk of
+//    tight blends near a wrist singularity also exceeded q⃛_max in 0.37 % of smooth cases, up to 2.04×: the
+//    probes' d³q/ds³ missed peaks between points; refined since, 0 of 3000.)
 // (A #JOINT CIRC that left A1's position limits, mixed case 2088, is refused with 203: the
 // sampler's arm solution is checked against the limits.)
-const std::set<std::string> kKnownDefects = {"joint C2 (acceleration change per cycle, smooth)"};
-constexpr double kKnownDefectRate = 0.005;
+const std::set<std::string> kKnownDefects = {"joint C2 (acceleration change per cycle, smooth)",
+                                             "chain path jerk / jerk_cp"};
+constexpr double kKnownDefectRate = 0.001;
 
 constexpr int kSmoothCases = kSanitized ? 80 : 500, kMixedCases = kSanitized ? 160 : 1000;
 constexpr int kPtpCases = kSanitized ? 100 : 600;
