@@ -134,6 +134,8 @@ LookaheadChain::Added LookaheadChain::add(const MotionSpec& spec, int index,
                                           std::vector<RcsMessage>& messages,
                                           std::vector<MotionTiming>& timing) {
   Candidate c;
+  c.m.spec = spec;
+  c.m.index = index;
   const Added prepared = space_ == Space::Path ? prepare_path(spec, index, messages, c)
                                                : prepare_joints(spec, index, messages, c);
   if (prepared != Added::Yes) return prepared;
@@ -222,8 +224,6 @@ LookaheadChain::Added LookaheadChain::prepare_path(const MotionSpec& spec, int i
   const auto geometry = PlannedMotion::geometry(model_, ik_, spec, index, q_end_, settings_, messages);
   if (!geometry) return Added::Refused;
   Motion& m = c.m;
-  m.spec = spec;
-  m.index = index;
   m.curve = geometry->curve();
   m.length = m.curve.length();
   if (m.length < 1e-9) return Added::NotHere;  // a pure rotation has no path to blend along
@@ -328,8 +328,6 @@ LookaheadChain::Added LookaheadChain::prepare_joints(const MotionSpec& spec, int
   const auto q_target = PlannedMotion::ptp_joints(model_, ik_, spec, index, q_end_, settings_, messages);
   if (!q_target) return Added::Refused;
   Motion& m = c.m;
-  m.spec = spec;
-  m.index = index;
   m.q_a = q_end_;
   const VecX delta = *q_target - q_end_;
   m.length = delta.norm();
