@@ -7,7 +7,11 @@
 namespace rds {
 namespace {
 
-constexpr int kTable = 128;  // arc-length table intervals over σ ∈ [0, 2d]
+// Arc-length table intervals over σ ∈ [0, 2d]: near a reversal |dx/dσ| falls to cos(φ/2) and back within
+// the contour, and 128 intervals left arc-length errors that showed as path jerk (2.4× jerk_cp at a 170°
+// blend of 0.8 mm, random smooth case 584); 512 keep it within the limit.
+constexpr int kTable = 512;
+constexpr int kKappaGrid = 256;  // curvature samples along the contour (its change: their differences)
 
 constexpr int kWeightGrid = 256;  // the weight table's intervals in ŝ
 
@@ -32,8 +36,8 @@ BlendCurve::BlendCurve(const PathCurve& A, const PathCurve& B, double d) : A_(A)
   make_weight();
   const double h = 2 * d / kTable;
   for (int k = 0; k < kTable; ++k) table_s_[k + 1] = table_s_[k] + length_between(k * h, (k + 1) * h);
-  const double ds = length() / (2 * kTable);
-  for (int k = 0; k <= 2 * kTable; ++k) {  // curvature at twice the table's resolution
+  const double ds = length() / kKappaGrid;
+  for (int k = 0; k <= kKappaGrid; ++k) {
     kappa_.push_back(at(k * ds).kappa.norm());
     if (k > 0) dkappa_.push_back(std::fabs(kappa_[k] - kappa_[k - 1]) / ds);
   }
@@ -41,7 +45,7 @@ BlendCurve::BlendCurve(const PathCurve& A, const PathCurve& B, double d) : A_(A)
 
 double BlendCurve::grid_max(const std::vector<double>& values, double lo, double hi) const {
   if (values.empty()) return 0;
-  const double ds = length() / (2 * kTable);
+  const double ds = length() / kKappaGrid;
   const int last = static_cast<int>(values.size()) - 1;
   const int k0 = std::clamp(static_cast<int>(std::floor(lo / ds)), 0, last);
   const int k1 = std::clamp(static_cast<int>(std::ceil(std::min(hi, length()) / ds)), k0, last);

@@ -33,7 +33,7 @@ class BlendCurve {
   double zone() const { return d_; }                 // d [m]
   double length() const { return table_s_.back(); }  // arc length of the contour [m]
   // Largest curvature κ [1/m] and |dκ/ds| [1/m²] over the arc-length range [lo, hi] of the contour (on a
-  // grid of 2·128 intervals, the grid points around the range included): at path speed v the normal
+  // grid of 256 intervals, the grid points around the range included): at path speed v the normal
   // acceleration is v²·κ and the normal jerk v³·|dκ/ds|.
   double curvature_max(double lo = 0, double hi = 1e300) const;
   double curvature_rate_max(double lo = 0, double hi = 1e300) const;
@@ -55,7 +55,7 @@ class BlendCurve {
   PathCurve A_, B_;
   double grid_max(const std::vector<double>& values, double lo, double hi) const;
   double d_ = 0, deflection_ = 0;
-  std::vector<double> kappa_, dkappa_;  // κ at s_k = k·length/(2·128); |dκ/ds| between s_k and s_k+1
+  std::vector<double> kappa_, dkappa_;  // κ at s_k = k·length/256; |dκ/ds| between s_k and s_k+1
   bool valid_ = true;
   Quat R_P_inv_;
   Vec3 P_ = Vec3::Zero();        // the corner (A's end), evaluated once: at() runs every IPO cycle

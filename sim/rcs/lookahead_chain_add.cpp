@@ -23,7 +23,10 @@ using namespace lookahead_detail;
 
 namespace {
 
-constexpr double kProbeScale = 0.05;  // [m of path per probe "second"]: the sampler's ±1 ms is ±0.05 mm
+// [m of path per probe "second"]: the sampler's ±1 ms is ±0.05 mm, or ±1/2000 of a piece shorter than
+// 0.1 m, so that the differences stay well inside it (a 1 mm blend: ±0.5 µm; the IK's round-off then adds
+// ~1 rad/m² to d²q/ds²).
+constexpr double kProbeScale = 0.05;
 constexpr double kSharpCorner = 0.5;  // a first blend slower than this × programmed: superposition instead
 // … and any joint blend. Against the programmed speed, 0.9 of 0.3 … 1.0 gave the random PTP chains their
 // shortest summed cycle time (600 cases: 1.7 % below the superposition's; 0.5: 0.7 % below, 0.3: 3.6 %
@@ -64,7 +67,8 @@ LookaheadChain::Probe LookaheadChain::probe(const RobotModel& model, const Inver
                                             const PoseAt& pose, double length, const VecX& seed) {
   Probe p;
   p.q_s = p.q_ss = p.q_sss = VecX::Zero(model.nq);
-  const PoseFunction f = [&](double tau) { return pose(tau * kProbeScale); };
+  const double scale = std::min(kProbeScale, length / 2);
+  const PoseFunction f = [&](double tau) { return pose(tau * scale); };
   const int n = std::clamp(static_cast<int>(std::ceil(length / 0.005)), 16, 48);
   const double h = length / n;
   struct Point {
@@ -73,10 +77,10 @@ LookaheadChain::Probe LookaheadChain::probe(const RobotModel& model, const Inver
   // The differences at the piece's end reach past it (the pose holds there): its joints only.
   auto at = [&](CartesianSampler& sampler, double s, Point& pt) -> std::optional<SampleFault> {
     IpoSample out;
-    if (auto fault = sampler.sample(f, s / kProbeScale, out)) return fault;
-    pt = {out.q, out.qdd / (kProbeScale * kProbeScale)};
+    if (auto fault = sampler.sample(f, s / scale, out)) return fault;
+    pt = {out.q, out.qdd / (scale * scale)};
     if (s >= length) return std::nullopt;
-    p.q_s = p.q_s.cwiseMax(out.qd.cwiseAbs() / kProbeScale);
+    p.q_s = p.q_s.cwiseMax(out.qd.cwiseAbs() / scale);
     p.q_ss = p.q_ss.cwiseMax(pt.q_ss.cwiseAbs());
     return std::nullopt;
   };
@@ -94,6 +98,12 @@ LookaheadChain::Probe LookaheadChain::probe(const RobotModel& model, const Inver
     if (i > 0 && i < n) p.q_sss = p.q_sss.cwiseMax((pts[i].q_ss - pts[i - 1].q_ss).cwiseAbs() / h);
   }
   p.q_end = pts[n].q;
+  // The pieces' ends, h/8 inside (q_s and q_ss peak there when the piece leaves or nears a singularity).
+  for (const double s : {h / 8, length - h / 8}) {
+    CartesianSampler local(model, ik, s < length / 2 ? seed : pts[n - 1].q);
+    Point pt;
+    if (at(local, s, pt)) break;  // a fault here shows again when the chain samples
+  }
   // Near a singularity d²q/ds² can peak between two points and d³q/ds³ be missed by their difference (the
   // random chains found joint jerk up to 2× its limit that way): the intervals with the largest change or
   // size of d²q/ds² of any axis get three more points each, at h/4, and their differences.

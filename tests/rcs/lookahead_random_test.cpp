@@ -72,17 +72,17 @@ constexpr bool kSanitized = false;
 constexpr bool kSanitized = false;
 #endif
 // Known defects, open in the issue tracker: a case that fails only these checks is counted apart and held
-// to kKnownDefectRate of the cases.
-//  - "joint C2" and "chain path jerk": smooth case 584 (ipo 4 ms): after a near-reversal blend passed at
-//    5 mm/s the TCP speed wobbles by ±0.3 mm/s over three cycles where the blend meets the next LIN (path
-//    jerk 2.3× jerk_cp, A6 jerk 1.8×); 1 of 3000 smooth cases at e83aad3+. (Until then the joint jerk of
-//    tight blends near a wrist singularity also exceeded q⃛_max in 0.37 % of smooth cases, up to 2.04×: the
-//    probes' d³q/ds³ missed peaks between points; refined since, 0 of 3000.)
+// to kKnownDefectRate of the cases. None at present (3000 + 3000 + 3000 cases pass at e83aad3+). Fixed:
+//  - "joint C2": the joint jerk of tight blends near a wrist singularity exceeded q⃛_max in 0.37 % of smooth
+//    cases (up to 2.04×): the probes' d³q/ds³ missed peaks between points, and their ±0.05 mm differences
+//    reached out of blends shorter than a millimetre. Refined intervals, piece ends and a difference step
+//    scaled to the piece since.
+//  - "chain path jerk": 2.4× jerk_cp after a 170° blend of 0.8 mm (smooth case 584): the contour's
+//    arc-length table (128 intervals) was too coarse where |dx/dσ| falls to cos(φ/2); 512 since.
 // (A #JOINT CIRC that left A1's position limits, mixed case 2088, is refused with 203: the
 // sampler's arm solution is checked against the limits.)
-const std::set<std::string> kKnownDefects = {"joint C2 (acceleration change per cycle, smooth)",
-                                             "chain path jerk / jerk_cp"};
-constexpr double kKnownDefectRate = 0.001;
+const std::set<std::string> kKnownDefects = {};
+constexpr double kKnownDefectRate = 0.0;
 
 constexpr int kSmoothCases = kSanitized ? 80 : 500, kMixedCases = kSanitized ? 160 : 1000;
 constexpr int kPtpCases = kSanitized ? 100 : 600;
@@ -266,7 +266,9 @@ class RandomChainTest : public RandomChainChecks {
 // exact stops inside a chain between two IPO cycles (4.7 %); C_VEL / C_ORI in a chain stopping silently;
 // superposition blends with ramp motions changing a velocity by up to 1.37× q̈_max·ipo in a cycle (the limit
 // checks looked at the samples only); a 104 after a refusal; the hand-over of a chain to superposition one
-// cycle past half of its last motion, and measuring C_DIS as a chord. Still open: kKnownDefects.
+// cycle past half of its last motion, and measuring C_DIS as a chord; then (to 62947c0+) joint jerk missed by
+// the probes and a contour's coarse arc-length table (kKnownDefects), and motions shorter than an IPO cycle
+// in a chain left without timing (SmoothPtp case 2923).
 
 // Smooth LIN/CIRC chains (the look-ahead's own ground): a PTP to the start, then 3–8 smooth LIN/CIRC with
 // C_DIS 2–30 mm on most (some exact stops), random targets, gentle and sharp corners, reversals, tangent
