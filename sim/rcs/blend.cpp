@@ -16,6 +16,14 @@ double programmed_speed(const PlannedMotion& m, const PlannerSettings& s) {
   return m.spec().speeds.vel_cp * s.override_speed;
 }
 
+// The speed C_VEL's `fraction` names for motion m: of its programmed speed, less what rounding its duration
+// up to whole IPO cycles takes (the profile is slowed uniformly from T to T' ≤ T + ipo, its speed by T/T' ≥
+// 1 − ipo/T'): so 100 % is met by a motion that reaches its programmed speed.
+double velocity_criterion(const PlannedMotion& m, double fraction, const PlannerSettings& s) {
+  const double rounding = m.cycles() > 0 ? 1.0 / m.cycles() : 0.0;
+  return fraction * programmed_speed(m, s) * (1 - rounding);
+}
+
 // Does A's criterion hold at its sample k (the zone has been entered)?
 bool entered(const PlannedMotion& A, int k, const PlannerSettings& s) {
   const Approx& ap = A.spec().approx;
@@ -26,7 +34,7 @@ bool entered(const PlannedMotion& A, int k, const PlannerSettings& s) {
   if (ap.dis_m) return c.path_length() - c.path_done(t) <= *ap.dis_m + kEps;
   if (ap.ori_rad) return c.rotation_angle() - c.angle_done(t) <= *ap.ori_rad + kEps;
   if (ap.vel_fraction)
-    return 2 * k >= A.cycles() && c.path_speed(t) <= *ap.vel_fraction * programmed_speed(A, s);
+    return 2 * k >= A.cycles() && c.path_speed(t) <= velocity_criterion(A, *ap.vel_fraction, s);
   return false;
 }
 
@@ -39,7 +47,7 @@ bool still_inside(const PlannedMotion& A, const PlannedMotion& B, int m, const P
   const CartesianMotion& c = *B.cartesian();
   if (ap.dis_m) return c.path_done(t) <= *ap.dis_m + kEps;
   if (ap.ori_rad) return c.angle_done(t) <= *ap.ori_rad + kEps;
-  if (ap.vel_fraction) return c.path_speed(t) <= *ap.vel_fraction * programmed_speed(B, s) + kEps;
+  if (ap.vel_fraction) return c.path_speed(t) <= velocity_criterion(B, *ap.vel_fraction, s) + kEps;
   return true;
 }
 
@@ -62,7 +70,7 @@ std::string zone_misfit(const PlannedMotion& A, const PlannedMotion& B, const Pl
   if (ap.vel_fraction && A.cartesian()) {
     double peak = 0;
     for (int k = 0; k <= A.cycles(); ++k) peak = std::max(peak, A.cartesian()->path_speed(k * s.ipo_cycle));
-    if (peak < *ap.vel_fraction * programmed_speed(A, s))
+    if (peak < velocity_criterion(A, *ap.vel_fraction, s))
       return format_text(
           "the path speed peaks at %.3g m/s, below C_VEL = %.3g %% of the programmed speed: the "
           "motion is too short for velocity fly-by",

@@ -5,6 +5,8 @@
 
 #include "sim/core/input_text.hpp"
 #include "sim/core/pose.hpp"
+#include "sim/kinematics/forward_kinematics.hpp"
+#include "sim/kinematics/inverse_kinematics.hpp"
 #include "sim/model/json_reader.hpp"
 #include "sim/rcs/validate_motion.hpp"
 
@@ -25,24 +27,32 @@ VecX joints_deg(const JsonNode& n, const RobotModel& model) {
   return q;
 }
 
-Target read_pose(const JsonNode& n, bool with_configuration, int nq) {
+// A pose; without `abc_deg` (allowed where `previous` is given: LIN/CIRC) the orientation of the target
+// before.
+Target read_pose(const JsonNode& n, bool with_configuration, int nq, const Iso3* previous = nullptr) {
   if (with_configuration)
     n.only_keys({"xyz_m", "abc_deg", "status", "turn"});
   else
     n.only_keys({"xyz_m", "abc_deg"});
   Target t;
-  t.X_WT = pose_from_xyz_abc_deg(n.at("xyz_m").vec3(), n.at("abc_deg").vec3());
+  if (previous && !n.has("abc_deg")) {
+    t.X_WT = *previous;
+    t.X_WT->translation() = n.at("xyz_m").vec3();
+  } else {
+    t.X_WT = pose_from_xyz_abc_deg(n.at("xyz_m").vec3(), n.at("abc_deg").vec3());
+  }
   if (auto s = n.find("status")) t.status = static_cast<int>(s->integer(0, 7));
   if (auto s = n.find("turn")) t.turn = static_cast<int>(s->integer(0, max_turn(nq)));
   return t;
 }
 
-// A motion's end point: exactly one of joints_deg / pose.
-Target read_target(const JsonNode& m, const RobotModel& model, bool with_configuration) {
+// A motion's end point: exactly one of joints_deg / pose (PTP: with Status/Turn; LIN/CIRC: `abc_deg` may
+// be left out for the orientation of `previous`, the target before).
+Target read_target(const JsonNode& m, const RobotModel& model, bool ptp, const Iso3& previous) {
   const bool joints = m.has("joints_deg"), pose = m.has("pose");
   if (joints == pose) m.fail("give exactly one of joints_deg and pose");
   if (joints) return Target{joints_deg(m.at("joints_deg"), model), std::nullopt, std::nullopt, std::nullopt};
-  return read_pose(m.at("pose"), with_configuration, model.nq);
+  return read_pose(m.at("pose"), ptp, model.nq, ptp ? nullptr : &previous);
 }
 
 Target read_via(const JsonNode& v, const RobotModel& model) {
@@ -114,7 +124,8 @@ Approx read_approx(const JsonNode& a) {
   "planner", "vel_axis_pct", "acc_axis_pct", "jerk_axis_pct", "vel_cp", "acc_cp", "jerk_cp", "vel_ori_deg", \
       "acc_ori_deg", "jerk_ori_deg", "ori"
 
-MotionSpec read_motion(const JsonNode& m, const RobotModel& model, const MotionSpeeds& defaults, int index) {
+MotionSpec read_motion(const JsonNode& m, const RobotModel& model, const MotionSpeeds& defaults, int index,
+                       const Iso3& previous) {
   MotionSpec spec;
   spec.id = index;
   spec.speeds = defaults;
@@ -129,7 +140,7 @@ MotionSpec read_motion(const JsonNode& m, const RobotModel& model, const MotionS
     else
       m.only_keys({"type", "joints_deg", "pose", "approx", RDS_SPEED_KEYS});
     spec.type = type == "PTP" ? MotionType::Ptp : type == "LIN" ? MotionType::Lin : MotionType::Circ;
-    spec.target = read_target(m, model, spec.type == MotionType::Ptp);
+    spec.target = read_target(m, model, spec.type == MotionType::Ptp, previous);
     if (spec.type == MotionType::Circ) spec.via = read_via(m.at("via"), model);
     if (auto a = m.find("approx")) spec.approx = read_approx(*a);
     read_speeds(m, spec.speeds, model.nq);
@@ -140,17 +151,37 @@ MotionSpec read_motion(const JsonNode& m, const RobotModel& model, const MotionS
   return spec;
 }
 
+// A start pose: IK with its Status/Turn, or without them the solution nearest the model's home.
+VecX start_joints(const JsonNode& pose, const RobotModel& model) {
+  const Target t = read_pose(pose, true, model.nq);
+  // The IK keeps a model pointer; this one does not own the model the caller holds.
+  const InverseKinematics ik(RobotModelPtr(RobotModelPtr(), &model));
+  IkRequest req;
+  req.X_WT = *t.X_WT;
+  req.status = t.status;
+  req.turn = t.turn;
+  const IkResult r = ik.solve(req);
+  if (r.solutions.empty()) {
+    std::string why = r.error.empty() ? "no IK solution" : r.error;
+    for (const std::string& x : r.rejected) why += "; " + x;
+    pose.fail("out of reach: " + why);
+  }
+  return r.solutions.front().q;
+}
+
 Program read_program(const JsonNode& root, const RobotModel& model) {
   root.only_keys({"format", "name", "start", "settings", "defaults", "motions"});
   if (auto f = root.find("format"); f && f->string() != kFormat)
     f->fail("unsupported format " + quoted_value(f->string()) + " (this is " + std::string(kFormat) + ")");
   Program p;
   const JsonNode start = root.at("start");
-  start.only_keys({"joints_deg", "pose_name"});
-  if (start.has("joints_deg") == start.has("pose_name"))
-    start.fail("give exactly one of joints_deg and pose_name");
+  start.only_keys({"joints_deg", "pose_name", "pose"});
+  if (start.has("joints_deg") + start.has("pose_name") + start.has("pose") != 1)
+    start.fail("give exactly one of joints_deg, pose_name and pose");
   if (auto j = start.find("joints_deg")) {
     p.q_start = joints_deg(*j, model);
+  } else if (auto pose = start.find("pose")) {
+    p.q_start = start_joints(*pose, model);
   } else {
     const JsonNode name = start.at("pose_name");
     const auto it = model.poses.find(name.string());
@@ -184,8 +215,15 @@ Program read_program(const JsonNode& root, const RobotModel& model) {
   }
   const JsonNode motions = root.at("motions");
   if (motions.size() == 0) motions.fail("a program needs at least one motion");
-  for (size_t i = 0; i < motions.size(); ++i)
-    p.motions.push_back(read_motion(motions.at(i), model, defaults, static_cast<int>(i) + 1));
+  Iso3 previous = tcp_in_world(model, p.q_start);  // the target before: where a LIN's orientation defaults to
+  for (size_t i = 0; i < motions.size(); ++i) {
+    p.motions.push_back(read_motion(motions.at(i), model, defaults, static_cast<int>(i) + 1, previous));
+    const Target& t = p.motions.back().target;
+    if (t.X_WT)
+      previous = *t.X_WT;
+    else if (t.q)
+      previous = tcp_in_world(model, *t.q);
+  }
   return p;
 }
 

@@ -209,6 +209,30 @@ TEST_F(FlybyTest, VelocityFlybyOnAVeryShortLineIsNotPossible) {
       << r.messages[0].text;
 }
 
+TEST_F(FlybyTest, VelocityFlybyAtOneHundredPercentIsMetByALineThatReachesItsSpeed) {
+  // C_VEL 100 %: the blend starts where the line leaves its programmed speed. Rounding the profile up to
+  // whole IPO cycles cruises it at T/T' of that speed, which once read as "too short for velocity fly-by"
+  // (102) on every such motion; the criterion allows for the rounding (1 − ipo/T').
+  settings.lookahead_depth = 0;
+  MotionSpec a = lin(shifted(Vec3(0, 0.25, 0)), Approx::velocity(1.0));
+  MotionSpec b = lin(shifted(Vec3(-0.06, 0.40, 0)));  // on at 22°
+  a.speeds.vel_cp = b.speeds.vel_cp = 0.5;
+  const PlanResult r = run({a, b});
+  ASSERT_TRUE(r.ok);
+  for (const RcsMessage& msg : r.messages) ADD_FAILURE() << msg.text;
+  ASSERT_TRUE(r.timing[0].flyby);
+  // The blend starts as the line begins to brake: the cycle before it still runs at the cruise speed.
+  const long k = std::lround(r.timing[1].start_s / settings.ipo_cycle);
+  auto speed = [&](long i) {
+    return (r.samples[i].X_WT.translation() - r.samples[i - 1].X_WT.translation()).norm() /
+           settings.ipo_cycle;
+  };
+  double cruise = 0;
+  for (long i = 1; i < k; ++i) cruise = std::max(cruise, speed(i));
+  EXPECT_GT(cruise, 0.5 * (1 - 1e-3) * (1 - settings.ipo_cycle / r.timing[0].end_s));
+  EXPECT_GT(speed(k - 1), 0.98 * cruise);
+}
+
 TEST_F(FlybyTest, NeedsTheNextMotionBeforeTheBlend) {
   settings.lookahead_depth = 0;  // the superposition fly-by; lookahead_chain_test.cpp has the look-ahead's
   Interpolator ip(m, settings, q0);

@@ -8,6 +8,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "sim/core/pose.hpp"
+#include "sim/kinematics/forward_kinematics.hpp"
+#include "sim/kinematics/inverse_kinematics.hpp"
 #include "tests/fixtures/sample_robots.hpp"
 
 namespace rds {
@@ -74,6 +77,44 @@ TEST_F(ProgramJson, ShippedExamplesLoad) {
     const auto p = load_program(f.path().string(), *model);
     EXPECT_TRUE(p.ok()) << name << ": " << p.error();
   }
+}
+
+TEST_F(ProgramJson, AStartPoseWithStatusTurnAndLinsWithoutOrientation) {
+  // The start as a TCP pose with Status/Turn resolves to the joints it came from; a LIN/CIRC pose without
+  // abc_deg keeps the orientation of the target before (a PTP's joints: their TCP; a LIN's pose).
+  const VecX q = (VecX(6) << 10, 50, -135, 15, 40, -15).finished() * kDegToRad;
+  const Iso3 X = tcp_in_world(*m, q);
+  const InverseKinematics ik(m);
+  int turn = 0;
+  for (int i = 0; i < 6; ++i) turn |= (q[i] < 0 ? 1 : 0) << i;
+  const Vec3 p = X.translation(), abc = abc_deg_from_pose(X);
+  auto j = program();
+  j["start"] = {{"pose",
+                 {{"xyz_m", {p.x(), p.y(), p.z()}},
+                  {"abc_deg", {abc.x(), abc.y(), abc.z()}},
+                  {"status", *ik.status_bits(q)},
+                  {"turn", turn}}}};
+  j["motions"][1]["pose"].erase("abc_deg");  // after the PTP to joints: that PTP's TCP orientation
+  j["motions"][2]["pose"].erase("abc_deg");  // after the LIN: the LIN's (which the PTP's is)
+  const auto prog = parse_program(j.dump(), "start.json", *m);
+  ASSERT_TRUE(prog.ok()) << prog.error();
+  EXPECT_LT((prog->q_start - q).cwiseAbs().maxCoeff(), 1e-9);
+  const Mat3 R_ptp = tcp_in_world(*m, *prog->motions[0].target.q).linear();
+  EXPECT_LT((prog->motions[1].target.X_WT->linear() - R_ptp).norm(), 1e-12);
+  EXPECT_LT((prog->motions[2].target.X_WT->linear() - R_ptp).norm(), 1e-12);
+  EXPECT_LT((prog->motions[1].target.X_WT->translation() - Vec3(0.7, 0.1, 0.3)).norm(), 1e-15);
+  // Errors: a PTP pose still needs its orientation; an unreachable start says why; one start only.
+  j = program();
+  j["motions"][3]["pose"].erase("abc_deg");
+  expect_error(j, "/motions/3/pose: missing required field \"abc_deg\"");
+  j = program();
+  j["start"] = {{"pose", {{"xyz_m", {3, 0, 0}}, {"abc_deg", {0, 0, 0}}}}};
+  const auto far = parse_program(j.dump(), "bad.json", *m);
+  ASSERT_FALSE(far.ok());
+  EXPECT_EQ(far.error().rfind("bad.json: /start/pose: out of reach: ", 0), 0u) << far.error();
+  j = program();
+  j["start"]["pose_name"] = "home";
+  expect_error(j, "/start: give exactly one of joints_deg, pose_name and pose");
 }
 
 TEST_F(ProgramJson, BadProgramsNameTheirPointer) {
