@@ -28,14 +28,14 @@ void write_csv(const std::string& path, const RobotModel& m, const std::vector<I
   csv << "t";
   for (const char* name : {"q_cmd", "qd_cmd", "qdd_cmd"})
     for (int i = 1; i <= m.nq; ++i) csv << "," << name << i;
-  csv << ",x,y,z,A,B,C\n";
+  csv << ",x,y,z,A,B,C,motion\n";  // motion: 1-based; a blend's samples: the motion it leads into
   for (const IpoSample& s : samples) {
     csv << s.t;
     for (const VecX* v : {&s.q, &s.qd, &s.qdd})
       for (int i = 0; i < m.nq; ++i) csv << "," << (*v)[i];
     const Vec3 p = s.X_WT.translation(), abc = abc_deg_from_pose(s.X_WT);
     csv << "," << p.x() << "," << p.y() << "," << p.z() << "," << abc.x() << "," << abc.y() << "," << abc.z()
-        << "\n";
+        << "," << s.motion << "\n";
   }
   file.close();
 }
@@ -151,7 +151,8 @@ void add_plan_command(CLI::App& app) {
   sub->add_option("--override", a->override_pct, "speed override [%], [1, 100] (default: the program's)")
       ->check(CLI::Range(1.0, 100.0));
   sub->add_flag("--strict", a->strict, "refuse instead of adapting (no speed lowering or fly-by fallback)");
-  sub->add_option("--out", a->out, "CSV: t, q_cmd, qd_cmd, qdd_cmd per axis, x, y, z [m], A, B, C [deg]");
+  sub->add_option("--out", a->out,
+                  "CSV: t, q_cmd, qd_cmd, qdd_cmd per axis, x, y, z [m], A, B, C [deg], motion");
   sub->add_option("--svg", a->svg,
                   "plot: TCP path (top, side), path speed, joint velocities and accelerations");
   sub->callback([a] { run_plan(*a); });

@@ -285,15 +285,18 @@ TEST(Cli, PlanAProgram) {
   std::string header, line;
   std::getline(in, header);
   EXPECT_EQ(header.rfind("t,q_cmd1,q_cmd2,q_cmd3,q_cmd4,q_cmd5,q_cmd6,qd_cmd1,", 0), 0u) << header;
-  EXPECT_NE(header.find(",qdd_cmd6,x,y,z,A,B,C"), std::string::npos) << header;
-  int rows = 0;
+  EXPECT_NE(header.find(",qdd_cmd6,x,y,z,A,B,C,motion"), std::string::npos) << header;
+  int rows = 0, motion_prev = -1;
   double t_prev = -1;
-  while (std::getline(in, line)) {  // one row per IPO cycle, from t = 0
+  while (std::getline(in, line)) {  // one row per IPO cycle, from t = 0; the motion column counts up
     const double t = std::stod(line.substr(0, line.find(',')));
     EXPECT_NEAR(t, t_prev < 0 ? 0.0 : t_prev + 0.012, 1e-9);
-    t_prev = t;
+    const int motion = std::stoi(line.substr(line.rfind(',') + 1));
+    EXPECT_TRUE(motion_prev < 0 ? motion == 0 : motion == motion_prev || motion == motion_prev + 1) << line;
+    t_prev = t, motion_prev = motion;
     ++rows;
   }
+  EXPECT_EQ(motion_prev, static_cast<int>(j["motions"].size()));
   EXPECT_EQ(rows, j["samples"].get<int>());
   EXPECT_NEAR(t_prev, j["duration_s"].get<double>(), 1e-12);
   std::remove(csv.c_str());
@@ -375,8 +378,9 @@ TEST(Cli, SimulateAProgram) {
   std::string header;
   std::getline(in, header);
   EXPECT_EQ(header.rfind("t,q_cmd1,", 0), 0u);
-  EXPECT_NE(header.find(",tau_motor6,tcp_cmd_x,tcp_cmd_y,tcp_cmd_z,tcp_act_x,tcp_act_y,tcp_act_z,status"),
-            std::string::npos);
+  EXPECT_NE(
+      header.find(",tau_motor6,tcp_cmd_x,tcp_cmd_y,tcp_cmd_z,tcp_act_x,tcp_act_y,tcp_act_z,status,target_id"),
+      std::string::npos);
   const CliRun both =
       rds("simulate " + kPuma + prog + " --planner both --out " + stem + ".csv --svg " + stem + ".svg");
   ASSERT_EQ(both.exit_code, 0) << both.err;

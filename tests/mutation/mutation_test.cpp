@@ -619,14 +619,14 @@ std::optional<std::vector<ProgramMotion>> read_motions(const std::string& text) 
 
 struct Csv {
   int n = 0;
-  std::vector<std::vector<double>> rows;  // t, q_cmd1..n, qd_cmd1..n, qdd_cmd1..n, x, y, z, A, B, C
+  std::vector<std::vector<double>> rows;  // t, q_cmd1..n, qd_cmd1..n, qdd_cmd1..n, x, y, z, A, B, C, motion
 };
 
 std::string csv_header(int n) {
   std::string h = "t";
   for (const char* name : {"q_cmd", "qd_cmd", "qdd_cmd"})
     for (int i = 1; i <= n; ++i) h += std::string(",") + name + std::to_string(i);
-  return h + ",x,y,z,A,B,C";
+  return h + ",x,y,z,A,B,C,motion";
 }
 
 std::optional<Csv> read_csv(const std::string& path, const Report& report) {
@@ -638,7 +638,7 @@ std::optional<Csv> read_csv(const std::string& path, const Report& report) {
   for (size_t at = 0; (at = line.find(",q_cmd", at)) != std::string::npos; ++at) ++csv.n;
   if (csv.n == 0 || line != csv_header(csv.n))
     return report(Violation::BadCsv, "unexpected CSV header: " + printable(line, 200)), std::nullopt;
-  const size_t cols = 1 + 3 * static_cast<size_t>(csv.n) + 6;
+  const size_t cols = 1 + 3 * static_cast<size_t>(csv.n) + 7;
   bool non_finite = false;
   while (std::getline(in, line)) {
     std::vector<double> row;
