@@ -90,7 +90,8 @@ class LookaheadChain {
     VecX q_a, u;              // Joints: the line q_a + s·u (|u| = 1) from its start joints
     AxisCaps axes;            // Joints: its axis limits (speeds, overrides)
     double v_max = 0;         // programmed path speed × override [m/s; Joints: rad/s]
-    double v_geometry = 0;    // … and its orientation speed and arc radius allow
+    double v_geometry = 0;    // what a sharp corner is judged against: Path, the programmed speed with its
+                              // orientation speed and arc radius; Joints, the pace the PTP reaches alone
     ProfileLimits cartesian;  // Path: acc_cp, jerk_cp (and the orientation's) with the overrides
     ProfileLimits path;       // … and what the axes leave on this motion's body
     // Joints: its body's limits while it is the chain's open end, with half the jerk: it may be handed

@@ -161,7 +161,7 @@ LookaheadChain::Added LookaheadChain::add(const MotionSpec& spec, int index,
   // one, is slower (measured by the random PTP chains of tests/rcs/lookahead_random_test.cpp).
   const double v_both = motions_.empty() ? 0.0 : std::min(motions_.back().v_geometry, c.m.v_geometry);
   const bool sharp =
-      c.has_blend && c.slowest.v < (space_ == Space::Joints ? kSharpJointCorner : kSharpCorner) * v_both;
+      c.has_blend() && c.slowest.v < (space_ == Space::Joints ? kSharpJointCorner : kSharpCorner) * v_both;
   if (sharp && (dissolvable() || space_ == Space::Joints)) return Added::NotHere;
 
   // Where the look-ahead must run slower than programmed: a warning, or in strict mode an error.
@@ -177,7 +177,7 @@ LookaheadChain::Added LookaheadChain::add(const MotionSpec& spec, int index,
     return true;
   };
   const std::string name = motion_name(spec, index);
-  if (c.has_blend &&
+  if (c.has_blend() &&
       !slowed(c.slowest, std::min(motions_.back().v_max, c.m.v_max),
               motion_name(motions_.back().spec, motions_.back().index) + ": the blend into " + name))
     return Added::Refused;
@@ -197,7 +197,7 @@ void LookaheadChain::join(Candidate& c, std::vector<RcsMessage>& messages,
     a_body.length = A.length - c.d - A.zone_in;
     a_body.a = A.path.a, a_body.j = A.path.j;  // no longer the open end
     timing[A.slot].flyby = c.d > 0;
-    if (c.has_blend) {
+    if (c.has_blend()) {
       double length = 0;
       int blend = 0;
       if (c.blend) {
@@ -309,7 +309,6 @@ LookaheadChain::Added LookaheadChain::prepare_path(const MotionSpec& spec, int i
       }
       seed = pb.q_end;
       c.blend = std::move(b);
-      c.has_blend = true;
     }
   }
   const double zone_in = c.d;
@@ -367,7 +366,6 @@ LookaheadChain::Added LookaheadChain::prepare_joints(const MotionSpec& spec, int
   // (rest to rest, half its jerk) — the superposition's pace. A short PTP never reaches v_max.
   m.v_geometry = Profile::reachable_speed(ProfileKind::Smooth, m.length / 2, {0, 0},
                                           {m.v_max, m.path_open.a, m.path_open.j});
-  m.cartesian = m.path;
   c.body.cap(m.v_max, "");
   c.q_end = *q_target;
   if (motions_.empty()) return Added::Yes;
@@ -397,7 +395,6 @@ LookaheadChain::Added LookaheadChain::prepare_joints(const MotionSpec& spec, int
     c.part_path[i] = part.path_limits(caps, v.v);
   }
   c.joint_blend = std::move(b);
-  c.has_blend = true;
   return Added::Yes;
 }
 

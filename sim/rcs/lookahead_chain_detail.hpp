@@ -59,7 +59,7 @@ struct LookaheadChain::Candidate {
   lookahead_detail::Bound body;           // its body's speed limit
   std::optional<BlendCurve> blend;        // Path: the contour from the motion before
   std::optional<JointBlend> joint_blend;  // Joints: …
-  bool has_blend = false;
+  bool has_blend() const { return blend || joint_blend; }
   double d = 0;  // the blend's zone [m; Joints: rad]
   std::array<lookahead_detail::Bound, lookahead_detail::kBlendParts> parts;  // each blend part's limit
   std::array<ProfileLimits, lookahead_detail::kBlendParts> part_path;        // … its path a and j
