@@ -5,6 +5,7 @@
 #include <sqlite3.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <filesystem>
 
@@ -13,21 +14,31 @@
 namespace rds::jobs {
 namespace {
 
-constexpr int kSchemaVersion = 1;
-
-constexpr const char* kSchema = R"SQL(
-CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
-CREATE TABLE IF NOT EXISTS jobs (
+// Version 1's tables (created on a new store), then one step per version after it: a store of version k is
+// brought to kStoreSchemaVersion by steps k+1.., in the transaction that opens it.
+constexpr const char* kSchemaV1 = R"SQL(
+CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE jobs (
   id INTEGER PRIMARY KEY AUTOINCREMENT,
   owner TEXT NOT NULL, name TEXT NOT NULL, spec TEXT NOT NULL, priority INTEGER NOT NULL,
   state TEXT NOT NULL, submitted REAL NOT NULL, started REAL NOT NULL DEFAULT 0, finished REAL NOT NULL DEFAULT 0,
   attempts INTEGER NOT NULL DEFAULT 0, conditions_total INTEGER NOT NULL, conditions_done INTEGER NOT NULL DEFAULT 0,
   error TEXT NOT NULL DEFAULT '', lease_worker TEXT NOT NULL DEFAULT '', lease_expires REAL NOT NULL DEFAULT 0);
-CREATE INDEX IF NOT EXISTS jobs_queue ON jobs (state, priority, id);
-CREATE TABLE IF NOT EXISTS results (
+CREATE INDEX jobs_queue ON jobs (state, priority, id);
+CREATE TABLE results (
   job INTEGER NOT NULL REFERENCES jobs (id) ON DELETE CASCADE, condition INTEGER NOT NULL, result TEXT NOT NULL,
   PRIMARY KEY (job, condition));
+INSERT INTO meta (key, value) VALUES ('schema_version', '1');
 )SQL";
+
+constexpr std::array<const char*, kStoreSchemaVersion - 1> kMigrations = {
+    // 2: a job's files (report, traces, programs), with the condition that brought them (-1: the job's own).
+    R"SQL(
+CREATE TABLE files (
+  job INTEGER NOT NULL REFERENCES jobs (id) ON DELETE CASCADE, name TEXT NOT NULL,
+  condition INTEGER NOT NULL, data BLOB NOT NULL, PRIMARY KEY (job, name));
+)SQL",
+};
 
 // A prepared statement, bound by position; reset for reuse by its owner.
 class Stmt {
@@ -44,12 +55,20 @@ class Stmt {
   Stmt& bind(int i, const std::string& v) {
     return sqlite3_bind_text(s_, i, v.c_str(), -1, SQLITE_TRANSIENT), *this;
   }
+  Stmt& blob(int i, const std::string& v) {
+    return sqlite3_bind_blob64(s_, i, v.data(), v.size(), SQLITE_STATIC), *this;
+  }
   int step() { return sqlite3_step(s_); }
+  void reset() { sqlite3_reset(s_); }
   int64_t i64(int c) const { return sqlite3_column_int64(s_, c); }
   double real(int c) const { return sqlite3_column_double(s_, c); }
   std::string text(int c) const {
     const unsigned char* t = sqlite3_column_text(s_, c);
     return t ? reinterpret_cast<const char*>(t) : "";
+  }
+  std::string bytes(int c) const {
+    const void* b = sqlite3_column_blob(s_, c);
+    return b ? std::string(static_cast<const char*>(b), static_cast<size_t>(sqlite3_column_bytes(s_, c))) : "";
   }
 
  private:
@@ -170,8 +189,8 @@ class SqliteStore : public JobStore {
     return sqlite3_changes(db_) == 1;
   }
 
-  Expected<bool> put_result(int64_t id, const std::string& worker, int condition,
-                            const std::string& result) override {
+  Expected<bool> put_result(int64_t id, const std::string& worker, int condition, const std::string& result,
+                            const std::vector<File>& files) override {
     const double now = o_.clock();
     if (!begin()) return fail("put_result");
     Stmt held(db_,
@@ -189,7 +208,8 @@ class SqliteStore : public JobStore {
     Stmt put(db_, "INSERT INTO results (job, condition, result) VALUES (?, ?, ?)");
     if (!put.ok() || put.bind(1, id).bind(2, int64_t{condition}).bind(3, result).step() != SQLITE_DONE)
       return rollback("put_result");
-    if (!commit()) return fail("put_result");
+    if (!put_files(id, condition, files)) return rollback("put_result");
+    if (!commit()) return rollback("put_result");
     return true;
   }
 
@@ -210,15 +230,46 @@ class SqliteStore : public JobStore {
     return out;
   }
 
-  Expected<bool> finish(int64_t id, const std::string& worker, const std::string& error) override {
+  Expected<bool> finish(int64_t id, const std::string& worker, const std::string& error,
+                        const std::vector<File>& files) override {
+    if (!begin()) return fail("finish");
     Stmt s(db_,
            "UPDATE jobs SET state = ?, finished = ?, error = ?, lease_worker = '' WHERE id = ? AND "
            "state = 'running' AND lease_worker = ?");
-    if (!s.ok()) return fail("finish");
+    if (!s.ok()) return rollback("finish");
     s.bind(1, std::string(error.empty() ? "done" : "failed")).bind(2, o_.clock()).bind(3, error).bind(4, id);
     s.bind(5, worker);
-    if (s.step() != SQLITE_DONE) return fail("finish");
-    return sqlite3_changes(db_) == 1;
+    if (s.step() != SQLITE_DONE) return rollback("finish");
+    if (sqlite3_changes(db_) != 1) {
+      sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+      return false;
+    }
+    if (!put_files(id, -1, files)) return rollback("finish");
+    if (!commit()) return rollback("finish");
+    return true;
+  }
+
+  Expected<std::vector<FileInfo>> files(int64_t id) override {
+    Stmt s(db_, "SELECT name, length(data), condition FROM files WHERE job = ? ORDER BY condition, name");
+    if (!s.ok()) return fail("files");
+    s.bind(1, id);
+    std::vector<FileInfo> out;
+    int r;
+    while ((r = s.step()) == SQLITE_ROW) out.push_back({s.text(0), s.i64(1), static_cast<int>(s.i64(2))});
+    if (r != SQLITE_DONE) return fail("files");
+    return out;
+  }
+
+  Expected<std::optional<Chunk>> read_file(int64_t id, const std::string& name, int64_t offset,
+                                           int64_t length) override {
+    // substr counts from 1; on a BLOB it counts bytes.
+    Stmt s(db_, "SELECT length(data), substr(data, ?, ?) FROM files WHERE job = ? AND name = ?");
+    if (!s.ok()) return fail("read_file");
+    s.bind(1, std::max<int64_t>(offset, 0) + 1).bind(2, std::max<int64_t>(length, 0)).bind(3, id).bind(4, name);
+    const int r = s.step();
+    if (r == SQLITE_DONE) return std::optional<Chunk>();
+    if (r != SQLITE_ROW) return fail("read_file");
+    return std::optional<Chunk>(Chunk{s.i64(0), s.bytes(1)});
   }
 
   Expected<bool> cancel(int64_t id, const std::string& owner) override {
@@ -241,6 +292,18 @@ class SqliteStore : public JobStore {
   }
 
  private:
+  // Inside a transaction.
+  bool put_files(int64_t id, int condition, const std::vector<File>& files) {
+    if (files.empty()) return true;
+    Stmt put(db_, "INSERT INTO files (job, name, condition, data) VALUES (?, ?, ?, ?)");
+    if (!put.ok()) return false;
+    for (const File& f : files) {
+      put.bind(1, id).bind(2, f.name).bind(3, int64_t{condition}).blob(4, f.data);
+      if (put.step() != SQLITE_DONE) return false;
+      put.reset();
+    }
+    return true;
+  }
   bool begin() { return sqlite3_exec(db_, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr) == SQLITE_OK; }
   bool commit() { return sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr) == SQLITE_OK; }
   Error fail(const char* what) const { return Error{file_ + ": " + what + ": " + sqlite3_errmsg(db_)}; }
@@ -261,6 +324,24 @@ std::string exec(sqlite3* db, const char* sql) {
   std::string why = msg ? msg : sqlite3_errmsg(db);
   sqlite3_free(msg);
   return why;
+}
+
+// The store's schema version; 0 for a new (empty) database.
+Expected<int> schema_version(sqlite3* db) {
+  Stmt tables(db, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'meta'");
+  if (!tables.ok() || tables.step() != SQLITE_ROW) return Error{sqlite3_errmsg(db)};
+  if (tables.i64(0) == 0) {
+    Stmt any(db, "SELECT count(*) FROM sqlite_master");
+    if (!any.ok() || any.step() != SQLITE_ROW) return Error{sqlite3_errmsg(db)};
+    if (any.i64(0) > 0) return Error{"not an RDS job store (a database with other tables)"};
+    return 0;
+  }
+  Stmt v(db, "SELECT value FROM meta WHERE key = 'schema_version'");
+  if (!v.ok()) return Error{sqlite3_errmsg(db)};
+  if (v.step() != SQLITE_ROW) return Error{"not an RDS job store (no schema version)"};
+  const int version = std::atoi(v.text(0).c_str());
+  if (version < 1) return Error{"schema version \"" + v.text(0) + "\" is not one"};
+  return version;
 }
 
 }  // namespace
@@ -286,19 +367,19 @@ Expected<std::unique_ptr<JobStore>> open_sqlite_store(const std::string& dir, co
   if (std::string why = exec(db, "PRAGMA foreign_keys = ON; PRAGMA synchronous = NORMAL"); !why.empty())
     return failed(why);
   if (std::string why = exec(db, "BEGIN IMMEDIATE"); !why.empty()) return failed(why);
-  if (std::string why = exec(db, kSchema); !why.empty()) return failed(why);
-  {
-    Stmt v(db, "SELECT value FROM meta WHERE key = 'schema_version'");
-    if (!v.ok()) return failed(sqlite3_errmsg(db));
-    if (v.step() == SQLITE_ROW) {
-      const int version = std::atoi(v.text(0).c_str());
-      if (version > kSchemaVersion)
-        return failed("schema version " + std::to_string(version) + " is newer than this RDS's " +
-                      std::to_string(kSchemaVersion) + " (written by a newer rds-server)");
-    } else if (std::string why = exec(db, "INSERT INTO meta (key, value) VALUES ('schema_version', '1')");
-               !why.empty()) {
-      return failed(why);
-    }
+  auto version = schema_version(db);
+  if (!version) return failed(version.error());
+  if (*version > kStoreSchemaVersion)
+    return failed("schema version " + std::to_string(*version) + " is newer than this RDS's " +
+                  std::to_string(kStoreSchemaVersion) + " (written by a newer rds-server)");
+  if (*version == 0)
+    if (std::string why = exec(db, kSchemaV1); !why.empty()) return failed("creating the schema: " + why);
+  for (int v = std::max(*version, 1) + 1; v <= kStoreSchemaVersion; ++v) {
+    const std::string step = std::string(kMigrations[static_cast<size_t>(v - 2)]) +
+                             "UPDATE meta SET value = '" + std::to_string(v) +
+                             "' WHERE key = 'schema_version';";
+    if (std::string why = exec(db, step.c_str()); !why.empty())
+      return failed("migrating to schema version " + std::to_string(v) + ": " + why);
   }
   if (std::string why = exec(db, "COMMIT"); !why.empty()) return failed(why);
   return std::unique_ptr<JobStore>(std::make_unique<SqliteStore>(db, file, options));

@@ -113,6 +113,85 @@ TEST(JobStore, OnlyTheOwnerCancelsOrRemovesAndACancelledJobTakesNoMoreResults) {
   EXPECT_FALSE(s.get(id)->has_value());
 }
 
+TEST(JobStore, FilesComeWithTheirConditionOrTheFinishAndAreReadInChunksAndRemovedWithTheJob) {
+  Fixture f(fresh_dir("files"));
+  JobStore& s = *f.store;
+  const int64_t id = *s.submit("ann", "j", "{}", 0, 2);
+  ASSERT_TRUE(s.claim("w1", 30)->has_value());
+  std::string trace(100000, '\0');  // binary-safe: every byte value, NULs included
+  for (size_t k = 0; k < trace.size(); ++k) trace[k] = static_cast<char>(k * 7919 % 256);
+  EXPECT_TRUE(*s.put_result(id, "w1", 1, "r1", {{"traces/1.csv", trace}}));
+  // A condition refused (stored before) stores none of its files either.
+  EXPECT_FALSE(*s.put_result(id, "w1", 1, "again", {{"traces/other.csv", "x"}}));
+  EXPECT_TRUE(*s.put_result(id, "w1", 0, "r0", {{"traces/0.csv", "t0"}}));
+  EXPECT_TRUE(*s.finish(id, "w1", "", {{"results.json", "{}"}, {"report.html", "<html>"}}));
+  const auto listed = *s.files(id);
+  ASSERT_EQ(listed.size(), 4u);
+  EXPECT_EQ(listed[0].name, "report.html");
+  EXPECT_EQ(listed[0].condition, -1);
+  EXPECT_EQ(listed[3].name, "traces/1.csv");
+  EXPECT_EQ(listed[3].size, 100000);
+  EXPECT_EQ(listed[3].condition, 1);
+  std::string back;
+  for (int64_t at = 0; at < 100000; at += 30000) {
+    auto c = s.read_file(id, "traces/1.csv", at, 30000);
+    ASSERT_TRUE(c.ok() && c->has_value());
+    EXPECT_EQ((*c)->total, 100000);
+    back += (*c)->data;
+  }
+  EXPECT_EQ(back, trace);  // 30000 × 3 + the last 10000
+  EXPECT_EQ((**s.read_file(id, "traces/1.csv", 200000, 10)).data, "");  // past the end: nothing
+  EXPECT_FALSE(s.read_file(id, "traces/other.csv", 0, 10)->has_value());
+  EXPECT_TRUE(*s.remove(id, "ann"));
+  EXPECT_TRUE(s.files(id)->empty());
+}
+
+TEST(JobStore, AVersion1StoreIsMigratedWithItsJobsAndResultsKept) {
+  const std::string dir = fresh_dir("migrate");
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir + "/jobs.sqlite").c_str(), &db), SQLITE_OK);
+  // Version 1 as the first store wrote it (57040ef): no files table.
+  const char* v1 = R"SQL(
+PRAGMA journal_mode = WAL;
+CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE jobs (
+  id INTEGER PRIMARY KEY AUTOINCREMENT,
+  owner TEXT NOT NULL, name TEXT NOT NULL, spec TEXT NOT NULL, priority INTEGER NOT NULL,
+  state TEXT NOT NULL, submitted REAL NOT NULL, started REAL NOT NULL DEFAULT 0, finished REAL NOT NULL DEFAULT 0,
+  attempts INTEGER NOT NULL DEFAULT 0, conditions_total INTEGER NOT NULL, conditions_done INTEGER NOT NULL DEFAULT 0,
+  error TEXT NOT NULL DEFAULT '', lease_worker TEXT NOT NULL DEFAULT '', lease_expires REAL NOT NULL DEFAULT 0);
+CREATE INDEX jobs_queue ON jobs (state, priority, id);
+CREATE TABLE results (
+  job INTEGER NOT NULL REFERENCES jobs (id) ON DELETE CASCADE, condition INTEGER NOT NULL, result TEXT NOT NULL,
+  PRIMARY KEY (job, condition));
+INSERT INTO meta VALUES ('schema_version', '1');
+INSERT INTO jobs (owner, name, spec, priority, state, submitted, conditions_total, conditions_done)
+  VALUES ('ann', 'old', '{spec}', 0, 'running', 5, 2, 1);
+INSERT INTO results VALUES (1, 0, 'r0');
+)SQL";
+  ASSERT_EQ(sqlite3_exec(db, v1, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  sqlite3_close(db);
+  Fixture f(dir);
+  JobStore& s = *f.store;
+  const JobInfo old = **s.get(1);
+  EXPECT_EQ(old.name, "old");
+  EXPECT_EQ(old.conditions_done, 1);
+  EXPECT_EQ(*s.results(1), (std::vector<std::string>{"r0", ""}));
+  // Its lease (0) has expired: claimed again, it resumes and stores files (the new table).
+  const auto c = *s.claim("w1", 30);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->job.id, 1);
+  EXPECT_TRUE(*s.put_result(1, "w1", 1, "r1", {{"traces/1.csv", "t"}}));
+  EXPECT_EQ(s.files(1)->size(), 1u);
+  ASSERT_EQ(sqlite3_open((dir + "/jobs.sqlite").c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* q = nullptr;
+  sqlite3_prepare_v2(db, "SELECT value FROM meta WHERE key = 'schema_version'", -1, &q, nullptr);
+  ASSERT_EQ(sqlite3_step(q), SQLITE_ROW);
+  EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(q, 0)), "2");
+  sqlite3_finalize(q);
+  sqlite3_close(db);
+}
+
 TEST(JobStore, TwoConnectionsClaimingAtOnceTakeEveryJobExactlyOnceAndItAllSurvivesAReopen) {
   const std::string dir = fresh_dir("concurrent");
   constexpr int kJobs = 300;
@@ -126,7 +205,7 @@ TEST(JobStore, TwoConnectionsClaimingAtOnceTakeEveryJobExactlyOnceAndItAllSurviv
   auto worker = [&](int w) {
     auto s = open_sqlite_store(dir);  // its own connection, as another server's would be
     if (!s.ok()) return void(++errors);
-    const std::string name = "w" + std::to_string(w);
+    const std::string name = std::string("w").append(std::to_string(w));
     for (;;) {
       auto c = (*s)->claim(name, 60);
       if (!c.ok()) return void(++errors);
@@ -173,7 +252,7 @@ TEST(JobStore, AMissingCorruptOrNewerStoreIsAClearErrorAtOpening) {
   sqlite3_close(db);
   auto n = open_sqlite_store(newer);
   ASSERT_FALSE(n.ok());
-  EXPECT_NE(n.error().find("schema version 7 is newer than this RDS's 1"), std::string::npos) << n.error();
+  EXPECT_NE(n.error().find("schema version 7 is newer than this RDS's 2"), std::string::npos) << n.error();
 }
 
 TEST(JobStore, AReadOnlyDataDirectoryIsAClearErrorAtOpening) {
@@ -216,6 +295,12 @@ TEST(JobStore, AFullDiskFailsTheWriteWithItsReasonAndLeavesTheStoreConsistent) {
     auto job = s.get(id);
     ASSERT_TRUE(job.ok()) << job.error();
     EXPECT_EQ((*job)->conditions_done, stored);
+    // The worker fails the job with the reason: a small update, which the full disk still takes.
+    auto failed = s.finish(id, "w1", failure);
+    ASSERT_TRUE(failed.ok()) << failed.error();
+    EXPECT_TRUE(*failed);
+    EXPECT_EQ((**s.get(id)).state, JobState::Failed);
+    EXPECT_EQ((**s.get(id)).error, failure);
   }
   auto reopened = open_sqlite_store(dir);
   if (reopened.ok()) {  // it may not even open on a full disk (its WAL): then the error says so
