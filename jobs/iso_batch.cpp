@@ -3,35 +3,17 @@
 #include <atomic>
 #include <chrono>
 #include <exception>
+#include <sstream>
 #include <thread>
 
 #include "sim/core/pose.hpp"
+#include "sim/session/run_trace.hpp"
 
 namespace rds::iso {
 namespace {
 
 nlohmann::json v3(const Vec3& v) {
   return {v.x(), v.y(), v.z()};
-}
-
-// Runs one task's cycles and evaluates them; the entry in "runs".
-nlohmann::json run_task(const Spec& spec, const Cube& cube, const Task& t, std::vector<CycleRun>& cycles,
-                        double& simulated) {
-  for (int k = 0; k < spec.cycles; ++k) {
-    auto run = run_cycle(spec, cube, *t.path, t.condition, k);
-    if (!run) {
-      cycles.clear();
-      return {{"test", t.path->name},
-              {"condition", {{"label", t.condition.label()}}},
-              {"ok", false},
-              {"error", run.error()}};
-    }
-    simulated += run->result.simulated_s;
-    cycles.push_back(std::move(run).value());
-  }
-  nlohmann::json j = evaluate(spec, *t.path, t.condition, cycles);
-  j["ok"] = true;
-  return j;
 }
 
 }  // namespace
@@ -88,24 +70,77 @@ nlohmann::json path_json(const TestPath& p) {
   return out;
 }
 
-Expected<Batch> run_spec(const Spec& spec, int jobs, const TaskDone& done, const Progress& progress) {
+nlohmann::json run_task(const Spec& spec, const Task& t, std::vector<CycleRun>& cycles, double& simulated,
+                        const std::atomic<bool>* stop) {
+  for (int k = 0; k < spec.cycles; ++k) {
+    auto run = run_cycle(spec, *t.cube, *t.path, t.condition, k, stop);
+    if (!run) {
+      cycles.clear();
+      return {{"test", t.path->name},
+              {"condition", {{"label", t.condition.label()}}},
+              {"ok", false},
+              {"error", run.error()}};
+    }
+    simulated += run->result.simulated_s;
+    cycles.push_back(std::move(run).value());
+  }
+  nlohmann::json j = evaluate(spec, *t.path, t.condition, cycles);
+  j["ok"] = true;
+  return j;
+}
+
+Expected<std::unique_ptr<Plan>> make_plan(const Spec& spec) {
   auto cube = find_cube(spec.model, spec.cube);
   if (!cube) return Error{spec.file + ": /cube: " + cube.error()};
-  std::vector<TestPath> paths;
-  for (const std::string& name : spec.tests) paths.push_back(make_test(name, *cube));
-  std::vector<Task> tasks;
-  for (const TestPath& p : paths)
-    for (const Condition& c : spec.grid()) tasks.push_back({tasks.size(), &p, &cube.value(), c});
+  auto plan = std::make_unique<Plan>();
+  plan->cube = *cube;
+  for (const std::string& name : spec.tests) plan->paths.push_back(make_test(name, plan->cube));
+  for (const TestPath& p : plan->paths)
+    for (const Condition& c : spec.grid()) plan->tasks.push_back({plan->tasks.size(), &p, &plan->cube, c});
+  plan->header = {{"format", "rds-iso9283-results/1"},
+                  {"spec", spec.file},
+                  {"name", spec.name},
+                  {"model", spec.model->name},
+                  {"model_file", spec.model_file},
+                  {"cube", cube_json(plan->cube)},
+                  {"tests", nlohmann::json::array()}};
+  for (const TestPath& p : plan->paths) plan->header["tests"].push_back(path_json(p));
+  return plan;
+}
+
+Batch assemble(const Plan& plan, std::vector<nlohmann::json> runs, double wall_s, double simulated_s,
+               int jobs) {
   Batch batch;
-  batch.results = {{"format", "rds-iso9283-results/1"},
-                   {"spec", spec.file},
-                   {"name", spec.name},
-                   {"model", spec.model->name},
-                   {"model_file", spec.model_file},
-                   {"cube", cube_json(*cube)},
-                   {"tests", nlohmann::json::array()},
-                   {"runs", nlohmann::json::array()}};
-  for (const TestPath& p : paths) batch.results["tests"].push_back(path_json(p));
+  batch.results = plan.header;
+  batch.results["runs"] = nlohmann::json::array();
+  for (nlohmann::json& r : runs) {
+    batch.failed += r.value("ok", false) ? 0 : 1;
+    batch.results["runs"].push_back(std::move(r));
+  }
+  batch.results["wall_s"] = wall_s;
+  batch.results["simulated_s"] = simulated_s;
+  batch.results["jobs"] = std::max(1, jobs);
+  return batch;
+}
+
+std::string run_stem(const Task& t) {
+  std::string label = t.condition.label();
+  std::replace(label.begin(), label.end(), ' ', '_');
+  return std::to_string(t.index + 1) + "_" + t.path->name + "_" + label;
+}
+
+std::string trace_csv(const Spec& spec, const CycleRun& cycle) {
+  std::ostringstream csv;
+  csv.precision(12);
+  csv_header(csv, spec.model->nq);
+  for (const StepOutput& o : cycle.steps) csv_row(csv, o);
+  return csv.str();
+}
+
+Expected<Batch> run_spec(const Spec& spec, int jobs, const TaskDone& done, const Progress& progress) {
+  auto planned = make_plan(spec);
+  if (!planned) return Error{planned.error()};
+  const std::vector<Task>& tasks = (*planned)->tasks;
   std::vector<nlohmann::json> runs(tasks.size());
   std::atomic<size_t> next{0};
   std::mutex mutex;  // done/progress callbacks and the totals
@@ -117,7 +152,7 @@ Expected<Batch> run_spec(const Spec& spec, int jobs, const TaskDone& done, const
     for (size_t i = next++; i < tasks.size(); i = next++) {
       std::vector<CycleRun> cycles;
       double simulated = 0;
-      nlohmann::json r = run_task(spec, *cube, tasks[i], cycles, simulated);
+      nlohmann::json r = run_task(spec, tasks[i], cycles, simulated);
       const std::lock_guard<std::mutex> lock(mutex);
       try {  // the caller's (writing files) may throw: rethrown on the calling thread
         if (done && !failure) done(tasks[i], cycles, r);
@@ -134,15 +169,8 @@ Expected<Batch> run_spec(const Spec& spec, int jobs, const TaskDone& done, const
   worker();
   for (std::thread& t : threads) t.join();
   if (failure) std::rethrow_exception(failure);
-  for (nlohmann::json& r : runs) {
-    batch.failed += r.value("ok", false) ? 0 : 1;
-    batch.results["runs"].push_back(std::move(r));
-  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  batch.results["wall_s"] = wall;
-  batch.results["simulated_s"] = simulated_total;
-  batch.results["jobs"] = std::max(1, jobs);
-  return batch;
+  return assemble(**planned, std::move(runs), wall, simulated_total, jobs);
 }
 
 }  // namespace rds::iso

@@ -60,7 +60,7 @@ std::string where(const TestPath& path, const Condition& c, int cycle) {
 }  // namespace
 
 Expected<CycleRun> run_cycle(const Spec& spec, const Cube& cube, const TestPath& path, const Condition& c,
-                             int cycle) {
+                             int cycle, const std::atomic<bool>* stop) {
   Draw draw(spec.variation.seed, cycle);
   auto varied = varied_model(spec, draw);
   if (!varied) return Error{where(path, c, cycle) + ": " + varied.error()};
@@ -90,6 +90,8 @@ Expected<CycleRun> run_cycle(const Spec& spec, const Cube& cube, const TestPath&
   ProgramRunner& runner = started.value();
   StepOutput out;
   while (runner.next(out)) {
+    if (stop && stop->load(std::memory_order_relaxed))
+      return Error{where(path, c, cycle) + format_text(": stopped at %.3f s simulated", out.elapsed_s)};
     if (cycle == 0) run.steps.push_back(out);
     if (recorder.full())
       return Error{

@@ -141,7 +141,35 @@ void read_variation(const JsonNode& n, Variation& v) {
   if (auto x = n.find("start_scatter_deg")) v.start_scatter_rad = in_range(*x, 0, 5, "deg") * kDegToRad;
 }
 
-Spec read_spec(const JsonNode& root, const std::string& dir) {
+// "model": the model document itself, or a file (relative to `dir`), or on a server a model name of its
+// models directory (`dir`).
+void read_model(const JsonNode& model, const std::string& dir, ModelRefs refs, Spec& s) {
+  Expected<RobotModelPtr> loaded = Error{""};
+  if (model.raw().is_object()) {
+    s.model_file = "(inline)";
+    loaded = load_model_json(model.raw().dump(), "the model document");
+  } else if (refs == ModelRefs::Names) {
+    const std::string name = model.string();
+    if (!plain_file_name(name))
+      model.fail("a model name of the server's models directory (letters, digits, '-', '_', '.'; no path), "
+                 "or the model document itself (got " +
+                 model.shown() + ")");
+    s.model_file = (std::filesystem::path(dir) / (name.ends_with(".json") ? name : name + ".json")).string();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(s.model_file, ec))
+      model.fail("no model \"" + name + "\" on this server (give the model document itself instead)");
+    loaded = load_model_file(s.model_file);
+  } else {
+    const std::filesystem::path mp(model.string());
+    s.model_file =
+        mp.is_absolute() || dir.empty() ? mp.string() : (std::filesystem::path(dir) / mp).string();
+    loaded = load_model_file(s.model_file);
+  }
+  if (!loaded) model.fail(loaded.error());
+  s.model = *loaded;
+}
+
+Spec read_spec(const JsonNode& root, const std::string& dir, ModelRefs refs) {
   root.only_keys({"format", "name", "model", "cube", "tool", "rated", "tests", "conditions", "measurement",
                   "variation"});
   if (root.at("format").string() != kFormat)
@@ -149,12 +177,7 @@ Spec read_spec(const JsonNode& root, const std::string& dir) {
                            ")");
   Spec s;
   if (auto x = root.find("name")) s.name = x->string();
-  const JsonNode model = root.at("model");
-  const std::filesystem::path mp(model.string());
-  s.model_file = mp.is_absolute() || dir.empty() ? mp.string() : (std::filesystem::path(dir) / mp).string();
-  auto loaded = load_model_file(s.model_file);
-  if (!loaded) model.fail(loaded.error());
-  s.model = *loaded;
+  read_model(root.at("model"), dir, refs, s);
   if (auto x = root.find("tool")) read_tool(*x, s);
   if (auto x = root.find("cube")) read_cube(*x, s.cube);
   read_rated(root.at("rated"), s.rated);
@@ -189,10 +212,11 @@ Spec read_spec(const JsonNode& root, const std::string& dir) {
 
 }  // namespace
 
-Expected<Spec> parse_spec(std::string_view text, const std::string& origin, const std::string& dir) {
+Expected<Spec> parse_spec(std::string_view text, const std::string& origin, const std::string& dir,
+                          ModelRefs refs) {
   try {
     const nlohmann::json j = parse_json_text(text, origin);
-    Spec s = read_spec(JsonNode(j, ""), dir);
+    Spec s = read_spec(JsonNode(j, ""), dir, refs);
     s.file = origin;
     return s;
   } catch (const JsonError& e) {
@@ -206,6 +230,26 @@ Expected<Spec> load_spec(const std::string& path) {
   auto text = read_text_file(path, kMaxSpecBytes, "test spec");
   if (!text) return Error{text.error()};
   return parse_spec(*text, path, std::filesystem::path(path).parent_path().string());
+}
+
+Expected<std::string> self_contained_spec(const std::string& path) {
+  auto text = read_text_file(path, kMaxSpecBytes, "test spec");
+  if (!text) return Error{text.error()};
+  try {
+    nlohmann::json j = parse_json_text(*text, path);
+    if (!j.is_object() || !j.contains("model") || !j["model"].is_string()) return *text;
+    const std::filesystem::path mp(j["model"].get<std::string>());
+    const std::string file =
+        mp.is_absolute() ? mp.string() : (std::filesystem::path(path).parent_path() / mp).string();
+    auto model = read_text_file(file, kMaxSpecBytes, "model file");
+    if (!model) return Error{path + ": /model: " + model.error()};
+    j["model"] = parse_json_text(*model, file);
+    return j.dump();
+  } catch (const JsonError& e) {
+    return Error{located_message(path, e)};
+  } catch (const std::runtime_error& e) {
+    return Error{e.what()};
+  }
 }
 
 }  // namespace rds::iso

@@ -56,7 +56,14 @@ struct Spec {
 };
 
 Expected<Spec> load_spec(const std::string& path);
-// `dir`: the folder relative paths in the spec are resolved against.
-Expected<Spec> parse_spec(std::string_view text, const std::string& origin, const std::string& dir);
+// What a "model" string names: a file (relative to the spec's folder), or on a server, where no client may
+// name a path, a model of its models directory. The model document itself (a JSON object) is read either way.
+enum class ModelRefs { Files, Names };
+// `dir`: the folder a model reference is resolved in.
+Expected<Spec> parse_spec(std::string_view text, const std::string& origin, const std::string& dir,
+                          ModelRefs refs = ModelRefs::Files);
+// The spec file's text with its model file's document in place of the reference (what `rds job submit`
+// sends: the job holds everything it runs with).
+Expected<std::string> self_contained_spec(const std::string& path);
 
 }  // namespace rds::iso

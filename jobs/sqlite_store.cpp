@@ -8,6 +8,7 @@
 #include <array>
 #include <chrono>
 #include <filesystem>
+#include <mutex>
 
 #include "jobs/job_store.hpp"
 
@@ -105,6 +106,7 @@ class SqliteStore : public JobStore {
 
   Expected<int64_t> submit(const std::string& owner, const std::string& name, const std::string& spec,
                            int priority, int conditions_total) override {
+    const std::lock_guard lock(mutex_);
     Stmt s(db_,
            "INSERT INTO jobs (owner, name, spec, priority, state, submitted, conditions_total) "
            "VALUES (?, ?, ?, ?, 'queued', ?, ?)");
@@ -116,6 +118,7 @@ class SqliteStore : public JobStore {
   }
 
   Expected<std::optional<JobInfo>> get(int64_t id) override {
+    const std::lock_guard lock(mutex_);
     Stmt s(db_, (std::string("SELECT ") + kJobColumns + " FROM jobs WHERE id = ?").c_str());
     if (!s.ok()) return fail("get");
     s.bind(1, id);
@@ -126,6 +129,7 @@ class SqliteStore : public JobStore {
   }
 
   Expected<std::vector<JobInfo>> list(const std::string& owner) override {
+    const std::lock_guard lock(mutex_);
     Stmt s(
         db_,
         (std::string("SELECT ") + kJobColumns + " FROM jobs WHERE ? = '' OR owner = ? ORDER BY id").c_str());
@@ -139,6 +143,7 @@ class SqliteStore : public JobStore {
   }
 
   Expected<std::optional<Claim>> claim(const std::string& worker, double lease_s) override {
+    const std::lock_guard lock(mutex_);
     const double now = o_.clock();
     if (!begin()) return fail("claim");
     Stmt expire_failed(db_,
@@ -179,6 +184,7 @@ class SqliteStore : public JobStore {
   }
 
   Expected<bool> renew(int64_t id, const std::string& worker, double lease_s) override {
+    const std::lock_guard lock(mutex_);
     const double now = o_.clock();
     Stmt s(db_,
            "UPDATE jobs SET lease_expires = ? WHERE id = ? AND state = 'running' AND lease_worker = ? AND "
@@ -191,6 +197,7 @@ class SqliteStore : public JobStore {
 
   Expected<bool> put_result(int64_t id, const std::string& worker, int condition, const std::string& result,
                             const std::vector<File>& files) override {
+    const std::lock_guard lock(mutex_);
     const double now = o_.clock();
     if (!begin()) return fail("put_result");
     Stmt held(db_,
@@ -214,6 +221,7 @@ class SqliteStore : public JobStore {
   }
 
   Expected<std::vector<std::string>> results(int64_t id) override {
+    const std::lock_guard lock(mutex_);
     auto job = get(id);
     if (!job) return Error{job.error()};
     if (!*job) return std::vector<std::string>();
@@ -232,6 +240,7 @@ class SqliteStore : public JobStore {
 
   Expected<bool> finish(int64_t id, const std::string& worker, const std::string& error,
                         const std::vector<File>& files) override {
+    const std::lock_guard lock(mutex_);
     if (!begin()) return fail("finish");
     Stmt s(db_,
            "UPDATE jobs SET state = ?, finished = ?, error = ?, lease_worker = '' WHERE id = ? AND "
@@ -250,6 +259,7 @@ class SqliteStore : public JobStore {
   }
 
   Expected<std::vector<FileInfo>> files(int64_t id) override {
+    const std::lock_guard lock(mutex_);
     Stmt s(db_, "SELECT name, length(data), condition FROM files WHERE job = ? ORDER BY condition, name");
     if (!s.ok()) return fail("files");
     s.bind(1, id);
@@ -262,6 +272,7 @@ class SqliteStore : public JobStore {
 
   Expected<std::optional<Chunk>> read_file(int64_t id, const std::string& name, int64_t offset,
                                            int64_t length) override {
+    const std::lock_guard lock(mutex_);
     // substr counts from 1; on a BLOB it counts bytes.
     Stmt s(db_, "SELECT length(data), substr(data, ?, ?) FROM files WHERE job = ? AND name = ?");
     if (!s.ok()) return fail("read_file");
@@ -273,6 +284,7 @@ class SqliteStore : public JobStore {
   }
 
   Expected<bool> cancel(int64_t id, const std::string& owner) override {
+    const std::lock_guard lock(mutex_);
     Stmt s(
         db_,
         "UPDATE jobs SET state = 'cancelled', finished = ?, lease_worker = '' WHERE id = ? AND owner = ? AND "
@@ -284,6 +296,7 @@ class SqliteStore : public JobStore {
   }
 
   Expected<bool> remove(int64_t id, const std::string& owner) override {
+    const std::lock_guard lock(mutex_);
     Stmt s(db_, "DELETE FROM jobs WHERE id = ? AND owner = ? AND state IN ('done', 'failed', 'cancelled')");
     if (!s.ok()) return fail("remove");
     s.bind(1, id).bind(2, owner);
@@ -312,6 +325,9 @@ class SqliteStore : public JobStore {
     sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
     return e;
   }
+  // One connection for every thread of the process (the server's workers and its API): a call is one
+  // transaction, and two threads' transactions must not interleave on it.
+  std::recursive_mutex mutex_;  // (claim and results call get)
   sqlite3* db_;
   std::string file_;
   StoreOptions o_;

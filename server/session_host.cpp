@@ -7,19 +7,13 @@
 #include "server/dispatch.hpp"
 #include "server/hosted.hpp"
 #include "server/server.hpp"
+#include "sim/core/input_text.hpp"
 #include "sim/model/load_model.hpp"
 
 namespace rds::server {
 namespace {
 
 constexpr size_t kMaxModelJsonBytes = 1 << 20;
-
-bool plain_name(const std::string& s) {
-  if (s.empty() || s.size() > 128 || s[0] == '.') return false;
-  for (const char ch : s)
-    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.')) return false;
-  return true;
-}
 
 }  // namespace
 
@@ -107,7 +101,7 @@ void Server::open_session(wire::Call call) {
 }
 
 Expected<RobotModelPtr> Server::model_named(const std::string& name) {
-  if (!plain_name(name))
+  if (!plain_file_name(name))
     return Error{"model_name \"" + name.substr(0, 128) +
                  "\" is not a model name (letters, digits, '-', '_', '.')"};
   const std::filesystem::path path =

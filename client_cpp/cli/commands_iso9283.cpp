@@ -85,13 +85,6 @@ struct RunArgs {
   int jobs = 1;
 };
 
-// "3_composite_v100_l100_smooth_exact_ode": a run's files, in the order of "runs".
-std::string run_stem(const iso::Task& t) {
-  std::string label = t.condition.label();
-  std::replace(label.begin(), label.end(), ' ', '_');
-  return std::to_string(t.index + 1) + "_" + t.path->name + "_" + label;
-}
-
 // "[#######.......] 12/24 runs, 181 s simulated, 9 s" on one line of a terminal.
 void show_progress(size_t done, size_t total, double simulated, double wall) {
   constexpr int kWidth = 30;
@@ -113,13 +106,9 @@ void run_spec_cli(const RunArgs& a) {
     if (plots.size() <= t.index) plots.resize(t.index + 1);
     if (cycles.empty()) return;
     plots[t.index] = iso::report_run(*spec, *t.cube, *t.path, cycles.front());
-    const std::string stem = run_stem(t);
+    const std::string stem = iso::run_stem(t);
     write_text_file(a.out + "/programs/" + stem + ".json", "--out", cycles.front().program + "\n");
-    OutputFile csv(a.out + "/traces/" + stem + ".csv", "--out");
-    (*csv).precision(12);
-    csv_header(*csv, spec->model->nq);
-    for (const StepOutput& o : cycles.front().steps) csv_row(*csv, o);
-    csv.close();
+    write_text_file(a.out + "/traces/" + stem + ".csv", "--out", iso::trace_csv(*spec, cycles.front()));
   };
   auto progress = [&](size_t n, size_t total, double simulated) {
     if (tty)

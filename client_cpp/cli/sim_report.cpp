@@ -74,20 +74,4 @@ std::string compare_svg(const std::string& title, const RunTrace& a, const std::
   return svg_figure(title, panels);
 }
 
-void csv_header(std::ostream& csv, int n) {
-  csv << "t";
-  for (const char* name : {"q_cmd", "q_act", "qd_act", "tau_motor"})
-    for (int i = 1; i <= n; ++i) csv << "," << name << i;
-  csv << ",tcp_cmd_x,tcp_cmd_y,tcp_cmd_z,tcp_act_x,tcp_act_y,tcp_act_z,status,target_id\n";
-}
-
-void csv_row(std::ostream& csv, const StepOutput& o) {
-  csv << o.elapsed_s;
-  for (const VecX* v : {&o.q_cmd, &o.q_act, &o.qd_act, &o.tau_motor})
-    for (Eigen::Index i = 0; i < v->size(); ++i) csv << "," << (*v)[i];
-  const Vec3 c = o.X_cmd.translation(), a = o.X_act.translation();
-  csv << "," << c.x() << "," << c.y() << "," << c.z() << "," << a.x() << "," << a.y() << "," << a.z() << ","
-      << to_string(o.status) << "," << o.target_id << "\n";
-}
-
 }  // namespace rds::cli

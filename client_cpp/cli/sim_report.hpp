@@ -16,8 +16,4 @@ std::string trace_svg(const RobotModel& model, const RunTrace& trace, const std:
 std::string compare_svg(const std::string& title, const RunTrace& a, const std::string& label_a,
                         const RunTrace& b, const std::string& label_b);
 
-// The CSV trace of `rds simulate --out` (and the ISO 9283 runs): a header for n axes, a row per IPO step.
-void csv_header(std::ostream& csv, int n);
-void csv_row(std::ostream& csv, const StepOutput& o);
-
 }  // namespace rds::cli

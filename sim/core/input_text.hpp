@@ -32,6 +32,10 @@ std::optional<double> parse_decimal(std::string_view text);
 inline constexpr size_t kMaxMessageBytes = 1000;
 std::string one_line(std::string_view text, size_t max_bytes = kMaxMessageBytes);
 
+// A file name of one folder that a client names (a server's model): 1..128 letters, digits, '-', '_', '.',
+// not starting with '.' (no path, no "..", no hidden file).
+bool plain_file_name(std::string_view name);
+
 // A user's value as a message quotes it: "\"" + one_line(text, 80) + "\"".
 std::string quoted_value(std::string_view text);
 

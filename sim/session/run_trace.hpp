@@ -4,6 +4,7 @@
 // simulate` prints (largest following error, TCP and path deviation, motor torques, saturated axes). The
 // same figures come from a run in this process or from the steps streamed by rds-server.
 #include <cstdint>
+#include <ostream>
 #include <vector>
 
 #include "sim/model/robot_model.hpp"
@@ -44,5 +45,10 @@ class RunTrace {
   std::vector<VecX> following_error_, tau_motor_;
   uint64_t saturated_ = 0, at_limit_ = 0;
 };
+
+// The CSV trace of `rds simulate --out` and of the ISO 9283 runs: a header for n axes, a row per IPO step
+// (its columns: docs/rrs-services.md).
+void csv_header(std::ostream& csv, int n);
+void csv_row(std::ostream& csv, const StepOutput& o);
 
 }  // namespace rds
