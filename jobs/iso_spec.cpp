@@ -151,9 +151,10 @@ void read_model(const JsonNode& model, const std::string& dir, ModelRefs refs, S
   } else if (refs == ModelRefs::Names) {
     const std::string name = model.string();
     if (!plain_file_name(name))
-      model.fail("a model name of the server's models directory (letters, digits, '-', '_', '.'; no path), "
-                 "or the model document itself (got " +
-                 model.shown() + ")");
+      model.fail(
+          "a model name of the server's models directory (letters, digits, '-', '_', '.'; no path), "
+          "or the model document itself (got " +
+          model.shown() + ")");
     s.model_file = (std::filesystem::path(dir) / (name.ends_with(".json") ? name : name + ".json")).string();
     std::error_code ec;
     if (!std::filesystem::is_regular_file(s.model_file, ec))
@@ -161,8 +162,7 @@ void read_model(const JsonNode& model, const std::string& dir, ModelRefs refs, S
     loaded = load_model_file(s.model_file);
   } else {
     const std::filesystem::path mp(model.string());
-    s.model_file =
-        mp.is_absolute() || dir.empty() ? mp.string() : (std::filesystem::path(dir) / mp).string();
+    s.model_file = mp.is_absolute() || dir.empty() ? mp.string() : (std::filesystem::path(dir) / mp).string();
     loaded = load_model_file(s.model_file);
   }
   if (!loaded) model.fail(loaded.error());

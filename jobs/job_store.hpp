@@ -89,6 +89,8 @@ class JobStore {
   virtual Expected<std::vector<FileInfo>> files(int64_t id) = 0;
   virtual Expected<std::optional<Chunk>> read_file(int64_t id, const std::string& name, int64_t offset,
                                                    int64_t length) = 0;
+  // The worker gives the job back to the queue unfinished (the server stops): its attempt is not counted.
+  virtual Expected<bool> release(int64_t id, const std::string& worker) = 0;
   // Cancelled by its owner: a queued job at once, a running one stops at its next condition (put_result and
   // renew then fail). False when not the owner's or already over.
   virtual Expected<bool> cancel(int64_t id, const std::string& owner) = 0;

@@ -69,7 +69,8 @@ class Stmt {
   }
   std::string bytes(int c) const {
     const void* b = sqlite3_column_blob(s_, c);
-    return b ? std::string(static_cast<const char*>(b), static_cast<size_t>(sqlite3_column_bytes(s_, c))) : "";
+    return b ? std::string(static_cast<const char*>(b), static_cast<size_t>(sqlite3_column_bytes(s_, c)))
+             : "";
   }
 
  private:
@@ -276,11 +277,25 @@ class SqliteStore : public JobStore {
     // substr counts from 1; on a BLOB it counts bytes.
     Stmt s(db_, "SELECT length(data), substr(data, ?, ?) FROM files WHERE job = ? AND name = ?");
     if (!s.ok()) return fail("read_file");
-    s.bind(1, std::max<int64_t>(offset, 0) + 1).bind(2, std::max<int64_t>(length, 0)).bind(3, id).bind(4, name);
+    s.bind(1, std::max<int64_t>(offset, 0) + 1)
+        .bind(2, std::max<int64_t>(length, 0))
+        .bind(3, id)
+        .bind(4, name);
     const int r = s.step();
     if (r == SQLITE_DONE) return std::optional<Chunk>();
     if (r != SQLITE_ROW) return fail("read_file");
     return std::optional<Chunk>(Chunk{s.i64(0), s.bytes(1)});
+  }
+
+  Expected<bool> release(int64_t id, const std::string& worker) override {
+    const std::lock_guard lock(mutex_);
+    Stmt s(db_,
+           "UPDATE jobs SET state = 'queued', lease_worker = '', attempts = max(attempts - 1, 0) "
+           "WHERE id = ? AND state = 'running' AND lease_worker = ?");
+    if (!s.ok()) return fail("release");
+    s.bind(1, id).bind(2, worker);
+    if (s.step() != SQLITE_DONE) return fail("release");
+    return sqlite3_changes(db_) == 1;
   }
 
   Expected<bool> cancel(int64_t id, const std::string& owner) override {

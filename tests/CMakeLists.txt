@@ -38,7 +38,7 @@ rds_test(rds_session_tests SOURCES session/session_test.cpp session/session_serv
          session/program_runner_test.cpp LIBS rds_session)
 rds_test(rds_robustness_tests SOURCES robustness/hostile_input_test.cpp LIBS rds_session nlohmann_json::nlohmann_json)
 rds_test(rds_jobs_tests SOURCES jobs/iso_metrics_test.cpp jobs/iso_geometry_test.cpp jobs/iso_run_test.cpp
-         jobs/job_store_test.cpp LIBS rds_jobs SQLite::SQLite3)
+         jobs/job_store_test.cpp jobs/job_runner_test.cpp LIBS rds_jobs SQLite::SQLite3)
 add_subdirectory(mutation)
 add_executable(rds_test_client server/test_client_main.cpp)
 target_link_libraries(rds_test_client PRIVATE rds_client)

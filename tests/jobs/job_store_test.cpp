@@ -69,6 +69,12 @@ TEST(JobStore, ClaimsByPriorityThenAgeAndStoresEachResultOnceWithItsProgress) {
   EXPECT_EQ((*s.list()).size(), 3u);
   EXPECT_EQ((**s.claim("w1", 30)).job.id, c);
   EXPECT_FALSE(s.claim("w1", 30)->has_value());  // empty queue
+  // Released (its server stops): queued again, the attempt not counted, then claimed anew.
+  EXPECT_FALSE(*s.release(c, "w2"));
+  EXPECT_TRUE(*s.release(c, "w1"));
+  EXPECT_EQ((**s.get(c)).state, JobState::Queued);
+  EXPECT_EQ((**s.get(c)).attempts, 0);
+  EXPECT_EQ((**s.claim("w3", 30)).job.attempts, 1);
 }
 
 TEST(JobStore, AnExpiredLeaseRequeuesTheJobWhichResumesWithItsResultsAndFailsAfterItsAttempts) {
@@ -139,7 +145,7 @@ TEST(JobStore, FilesComeWithTheirConditionOrTheFinishAndAreReadInChunksAndRemove
     EXPECT_EQ((*c)->total, 100000);
     back += (*c)->data;
   }
-  EXPECT_EQ(back, trace);  // 30000 × 3 + the last 10000
+  EXPECT_EQ(back, trace);                                               // 30000 × 3 + the last 10000
   EXPECT_EQ((**s.read_file(id, "traces/1.csv", 200000, 10)).data, "");  // past the end: nothing
   EXPECT_FALSE(s.read_file(id, "traces/other.csv", 0, 10)->has_value());
   EXPECT_TRUE(*s.remove(id, "ann"));
