@@ -54,7 +54,9 @@ install(TARGETS rds_client_shared EXPORT rdsTargets LIBRARY DESTINATION ${CMAKE_
 install(DIRECTORY sim/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rds/sim FILES_MATCHING PATTERN "*.hpp")
 install(DIRECTORY idl/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rds/idl FILES_MATCHING PATTERN "*.hpp")
 install(FILES ${PROJECT_BINARY_DIR}/idl/rds.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rds/idl)
-install(FILES client_cpp/client/client.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rds/client_cpp/client)
+install(FILES client_cpp/client/client.hpp client_cpp/client/job_queue.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rds/client_cpp/client)
+install(FILES jobs/job_store.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rds/jobs)
 install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rds/models)
 install(EXPORT rdsTargets NAMESPACE rds:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rds)
 configure_package_config_file(cmake/rdsConfig.cmake.in ${PROJECT_BINARY_DIR}/rdsConfig.cmake

@@ -5,6 +5,6 @@ idlc_generate(TARGET rds_wire_types FILES rds.idl NO_TYPE_INFO WARNINGS no-impli
 
 add_library(rds_wire dds_raii.cpp endpoints.cpp wire_convert.cpp calls.cpp)
 # (PRIVATE: the generated .c compiles into this library once, not into every user)
-target_link_libraries(rds_wire PUBLIC rds_session CycloneDDS::ddsc PRIVATE rds_wire_types)
+target_link_libraries(rds_wire PUBLIC rds_session rds_jobs CycloneDDS::ddsc PRIVATE rds_wire_types)
 # The generated header is included as "idl/rds.h": its directory's parent on the include path.
 target_include_directories(rds_wire PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/..)

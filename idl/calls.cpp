@@ -7,7 +7,7 @@
 namespace rds::wire {
 namespace {
 
-constexpr std::array<EnumName<int32_t>, 46> kServiceNames = {{
+constexpr std::array<EnumName<int32_t>, 53> kServiceNames = {{
     {rds_wire_INITIALIZE, "INITIALIZE"},
     {rds_wire_RESET, "RESET"},
     {rds_wire_TERMINATE, "TERMINATE"},
@@ -54,6 +54,13 @@ constexpr std::array<EnumName<int32_t>, 46> kServiceNames = {{
     {rds_wire_LIST_SESSIONS, "LIST_SESSIONS"},
     {rds_wire_START_STREAM, "START_STREAM"},
     {rds_wire_STOP_STREAM, "STOP_STREAM"},
+    {rds_wire_JOB_SUBMIT, "JOB_SUBMIT"},
+    {rds_wire_JOB_LIST, "JOB_LIST"},
+    {rds_wire_JOB_STATUS, "JOB_STATUS"},
+    {rds_wire_JOB_CANCEL, "JOB_CANCEL"},
+    {rds_wire_JOB_DELETE, "JOB_DELETE"},
+    {rds_wire_JOB_FILES, "JOB_FILES"},
+    {rds_wire_JOB_READ, "JOB_READ"},
 }};
 
 // Which member of the Call union a service uses.
@@ -72,7 +79,8 @@ enum class Args {
   Frames,
   Payload,
   Wrench,
-  Stream
+  Stream,
+  Job
 };
 
 Args args_of(int32_t s) {
@@ -126,7 +134,7 @@ Args args_of(int32_t s) {
     case rds_wire_START_STREAM:
       return Args::Stream;
     default:
-      return Args::None;
+      return job_service(s) ? Args::Job : Args::None;
   }
 }
 
@@ -206,6 +214,17 @@ void encode(const Call& c, EncodedCall& out) {
       to_wire(c.setup, u.stream.setup);
       u.stream.pace = c.pace;
       break;
+    case Args::Job:
+      copy_text(u.job.identity, c.identity);
+      u.job.job = c.job;
+      u.job.spec_json = const_cast<char*>(c.spec_json.c_str());
+      copy_text(u.job.name, c.job_name);
+      u.job.priority = c.priority;
+      u.job.all_owners = c.all_owners;
+      copy_text(u.job.file, c.file);
+      u.job.offset = c.offset;
+      u.job.length = c.length;
+      break;
     case Args::None:
       break;
   }
@@ -276,6 +295,17 @@ Problem decode(const rds_wire_Request& w, Call& c) {
       c.pace = u.stream.pace;
       return from_wire(u.stream.setup, c.setup);
     }
+    case Args::Job:
+      c.identity = u.job.identity;
+      c.job = u.job.job;
+      c.spec_json = u.job.spec_json ? u.job.spec_json : "";
+      c.job_name = u.job.name;
+      c.priority = u.job.priority;
+      c.all_owners = u.job.all_owners;
+      c.file = u.job.file;
+      c.offset = u.job.offset;
+      c.length = u.job.length;
+      return std::nullopt;
     case Args::None:
       return std::nullopt;
   }
@@ -347,9 +377,67 @@ void encode(const Reply& r, EncodedReply& out) {
       u.sessions._maximum = u.sessions._length = static_cast<uint32_t>(out.sessions.size());
       u.sessions._buffer = out.sessions.data();
       break;
+    case rds_wire_JOB_SUBMIT:
+    case rds_wire_JOB_STATUS:
+    case rds_wire_JOB_CANCEL:
+      if (!r.jobs.empty()) to_wire(r.jobs.front(), r.server_id, u.job);
+      break;
+    case rds_wire_JOB_LIST:
+      out.jobs.assign(r.jobs.size(), rds_wire_JobStatus{});
+      for (size_t k = 0; k < r.jobs.size(); ++k) to_wire(r.jobs[k], r.server_id, out.jobs[k]);
+      u.jobs._maximum = u.jobs._length = static_cast<uint32_t>(out.jobs.size());
+      u.jobs._buffer = out.jobs.data();
+      break;
+    case rds_wire_JOB_FILES:
+      out.files.assign(r.files.size(), rds_wire_JobFile{});
+      for (size_t k = 0; k < r.files.size(); ++k) {
+        copy_text(out.files[k].name, r.files[k].name);
+        out.files[k].size = r.files[k].size;
+        out.files[k].condition = r.files[k].condition;
+      }
+      u.files._maximum = u.files._length = static_cast<uint32_t>(out.files.size());
+      u.files._buffer = out.files.data();
+      break;
+    case rds_wire_JOB_READ:
+      u.chunk.total = r.chunk.total;
+      u.chunk.offset = r.chunk_offset;
+      u.chunk.data._maximum = u.chunk.data._length = static_cast<uint32_t>(r.chunk.data.size());
+      u.chunk.data._buffer = reinterpret_cast<uint8_t*>(const_cast<char*>(r.chunk.data.data()));
+      break;
     default:
       break;
   }
+}
+
+bool job_service(int32_t service) {
+  return service >= rds_wire_JOB_SUBMIT && service <= rds_wire_JOB_READ;
+}
+
+void to_wire(const jobs::JobInfo& j, const std::string& server_id, rds_wire_JobStatus& w) {
+  copy_text(w.server_id, server_id);
+  w.job = j.id;
+  copy_text(w.owner, j.owner);
+  copy_text(w.name, j.name);
+  w.priority = j.priority;
+  w.state = static_cast<int32_t>(j.state);
+  w.submitted = j.submitted, w.started = j.started, w.finished = j.finished;
+  w.attempts = j.attempts;
+  w.conditions_done = j.conditions_done, w.conditions_total = j.conditions_total;
+  copy_text(w.error, j.error);
+}
+
+jobs::JobInfo from_wire(const rds_wire_JobStatus& w) {
+  jobs::JobInfo j;
+  j.id = w.job;
+  j.owner = w.owner;
+  j.name = w.name;
+  j.priority = w.priority;
+  j.state = w.state >= 0 && w.state <= 4 ? static_cast<jobs::JobState>(w.state) : jobs::JobState::Failed;
+  j.submitted = w.submitted, j.started = w.started, j.finished = w.finished;
+  j.attempts = w.attempts;
+  j.conditions_done = w.conditions_done, j.conditions_total = w.conditions_total;
+  j.error = w.error;
+  return j;
 }
 
 Reply decode(const rds_wire_Reply& w) {
@@ -399,6 +487,24 @@ Reply decode(const rds_wire_Reply& w) {
         r.sessions.push_back(
             {i.session, {i.owner_hi, i.owner_lo}, i.robot, i.mode, i.elapsed_s, i.steps, i.missed});
       }
+      break;
+    case rds_wire_JOB_SUBMIT:
+    case rds_wire_JOB_STATUS:
+    case rds_wire_JOB_CANCEL:
+      r.server_id = u.job.server_id;
+      r.jobs.push_back(from_wire(u.job));
+      break;
+    case rds_wire_JOB_LIST:
+      for (uint32_t k = 0; k < u.jobs._length; ++k) r.jobs.push_back(from_wire(u.jobs._buffer[k]));
+      break;
+    case rds_wire_JOB_FILES:
+      for (uint32_t k = 0; k < u.files._length; ++k)
+        r.files.push_back({u.files._buffer[k].name, u.files._buffer[k].size, u.files._buffer[k].condition});
+      break;
+    case rds_wire_JOB_READ:
+      r.chunk.total = u.chunk.total;
+      r.chunk_offset = u.chunk.offset;
+      r.chunk.data.assign(reinterpret_cast<const char*>(u.chunk.data._buffer), u.chunk.data._length);
       break;
     default:
       break;

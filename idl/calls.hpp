@@ -7,6 +7,7 @@
 
 #include "idl/dds_raii.hpp"
 #include "idl/rds.h"
+#include "jobs/job_store.hpp"
 #include "sim/session/program_runner.hpp"
 #include "sim/session/session.hpp"
 
@@ -39,6 +40,11 @@ struct Call {
   Program program;  // START_STREAM: q_start and motions (the settings are the session's)
   RunSetup setup;
   double pace = 0;
+  // the job services (JOB_*)
+  std::string identity, spec_json, job_name, file;
+  int64_t job = 0, offset = 0;
+  int32_t priority = 0, length = 0;
+  bool all_owners = false;
 };
 
 struct SessionInfo {
@@ -70,6 +76,11 @@ struct Reply {
   int32_t target_id = 0;              // GET_CURRENT_TARGETID
   Session::RcsParameter parameter;    // GET_RCS_DATA
   std::vector<SessionInfo> sessions;  // LIST_SESSIONS
+  std::string server_id;              // the job services: the server whose queue it is
+  std::vector<jobs::JobInfo> jobs;    // JOB_SUBMIT, JOB_STATUS, JOB_CANCEL: the job; JOB_LIST: the jobs
+  std::vector<jobs::FileInfo> files;  // JOB_FILES
+  jobs::Chunk chunk;                  // JOB_READ
+  int64_t chunk_offset = 0;
 };
 
 // A request sample and the memory its sequences point into.
@@ -85,9 +96,16 @@ Problem decode(const rds_wire_Request& w, Call& c);
 struct EncodedReply {
   rds_wire_Reply sample{};
   std::vector<rds_wire_SessionInfo> sessions;
+  std::vector<rds_wire_JobStatus> jobs;
+  std::vector<rds_wire_JobFile> files;
 };
 void encode(const Reply& r, EncodedReply& out);  // points into r
 Reply decode(const rds_wire_Reply& w);
+
+// A job's status as the wire carries it (replies and the job topic); its text fields point into `job`.
+void to_wire(const jobs::JobInfo& job, const std::string& server_id, rds_wire_JobStatus& w);
+jobs::JobInfo from_wire(const rds_wire_JobStatus& w);
+bool job_service(int32_t service);  // one of JOB_*
 
 // Whether the wire knows a service id (every case of the Call union, and the services without arguments).
 bool known_service(int32_t service);

@@ -42,4 +42,14 @@ Expected<Guid> guid_of(dds_entity_t entity) {
   return guid_of(g);
 }
 
+bool wait_matched(dds_entity_t reader, double timeout_s) {
+  const dds_time_t until = dds_time() + static_cast<dds_duration_t>(timeout_s * 1e9);
+  for (;;) {
+    dds_subscription_matched_status_t m;
+    if (dds_get_subscription_matched_status(reader, &m) == 0 && m.current_count > 0) return true;
+    if (dds_time() >= until) return false;
+    dds_sleepfor(DDS_MSECS(5));
+  }
+}
+
 }  // namespace rds::dds

@@ -122,4 +122,28 @@ int take_each(dds_entity_t from, F&& f, int max = 64) {
   return n;
 }
 
+// Waits for the first valid sample on `cond` (a read condition attached to `waitset`) for at most timeout_s
+// and hands it to f; false when none came.
+template <class T, class F>
+bool take_one(dds_entity_t cond, dds_entity_t waitset, double timeout_s, F&& f) {
+  const dds_time_t until = dds_time() + static_cast<dds_duration_t>(timeout_s * 1e9);
+  for (;;) {
+    bool got = false;
+    take_each<T>(
+        cond,
+        [&](const T& sample, const dds_sample_info_t& info) {
+          if (info.valid_data) f(sample), got = true;
+        },
+        1);
+    if (got) return true;
+    const dds_time_t now = dds_time();
+    if (now >= until) return false;
+    dds_attach_t t;
+    dds_waitset_wait(waitset, &t, 1, until - now);
+  }
+}
+
+// Until a writer has matched `reader` (samples written before are not seen), at most timeout_s.
+bool wait_matched(dds_entity_t reader, double timeout_s);
+
 }  // namespace rds::dds

@@ -11,7 +11,8 @@ Expected<Topics> make_topics(dds_entity_t participant) {
   const Spec specs[] = {{&Topics::request, &rds_wire_Request_desc, kRequestTopic},
                         {&Topics::reply, &rds_wire_Reply_desc, kReplyTopic},
                         {&Topics::state, &rds_wire_State_desc, kStateTopic},
-                        {&Topics::announce, &rds_wire_Announcement_desc, kAnnounceTopic}};
+                        {&Topics::announce, &rds_wire_Announcement_desc, kAnnounceTopic},
+                        {&Topics::job, &rds_wire_JobStatus_desc, kJobTopic}};
   Topics t;
   for (const Spec& s : specs) {
     auto topic = dds::made(dds_create_topic(participant, s.type, s.name, nullptr, nullptr), s.name);
@@ -36,6 +37,11 @@ const dds::Qos& reply_qos() {
 const dds::Qos& state_qos() {
   static const dds::Qos q =
       std::move(dds::Qos().reliable().keep_last(kStateDepth).volatile_().no_autodispose());
+  return q;
+}
+
+const dds::Qos& job_qos() {
+  static const dds::Qos q = std::move(dds::Qos().reliable().keep_last(1).volatile_());
   return q;
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// The four topics of the wire and the QoS of each endpoint (docs/wire.md "Topics and QoS"): the one place
+// The five topics of the wire and the QoS of each endpoint (docs/wire.md "Topics and QoS"): the one place
 // both rds-server and the client library take them from, so their QoS always match.
 #include "idl/dds_raii.hpp"
 #include "idl/rds.h"
@@ -10,6 +10,7 @@ inline constexpr const char* kRequestTopic = "rds_request";
 inline constexpr const char* kReplyTopic = "rds_reply";
 inline constexpr const char* kStateTopic = "rds_state";
 inline constexpr const char* kAnnounceTopic = "rds_announce";
+inline constexpr const char* kJobTopic = "rds_job";
 
 // How long a writer counts as alive without a sign of life: a client or server that dies (SIGKILL) is noticed
 // this long after its last heartbeat.
@@ -20,7 +21,7 @@ inline constexpr int32_t kCallWindow = 256;
 inline constexpr int32_t kStateDepth = 64;
 
 struct Topics {
-  dds::Entity request, reply, state, announce;
+  dds::Entity request, reply, state, announce, job;
 };
 Expected<Topics> make_topics(dds_entity_t participant);
 
@@ -31,6 +32,8 @@ const dds::Qos& request_qos();
 const dds::Qos& reply_qos();
 // State stream: reliable keep-last kStateDepth per session, volatile (a viewer sees from when it joined).
 const dds::Qos& state_qos();
+// Job progress: reliable keep-last 1 per job, volatile (a watcher asks JOB_STATUS first, then follows).
+const dds::Qos& job_qos();
 // Announcement: reliable, transient-local keep-last 1 per server (a client joining later gets it), with
 // liveliness: a server that dies drops out of the clients' lists.
 const dds::Qos& announce_qos();

@@ -87,6 +87,16 @@ int main(int argc, char** argv) {
                                   "period of the load line in the log [s] (default 10, 0: none)");
   auto* level = app.add_option("--log-level", config.log_level, "trace, debug, info (default), warn, error");
   auto* hints = app.add_option("--address-hints", config.address_hints, "text announced to clients as it is");
+  auto* data = app.add_option("--data", config.data_dir,
+                              "the job queue's data directory (jobs.sqlite; docs/jobs.md); default: no job "
+                              "queue");
+  auto* job_workers =
+      app.add_option("--job-workers", config.job_workers, "job worker threads (default 1; 0: none run here)");
+  auto* job_lease =
+      app.add_option("--job-lease", config.job_lease_s, "a running job's lease [s] (default 30)");
+  auto* job_yield = app.add_option(
+      "--job-yield-load", config.job_yield_load,
+      "job workers start no condition while the sessions' workers are busier than this (default 0.5)");
   app.footer(
       "DDS: CYCLONEDDS_URI configures Cyclone (interfaces, peers, security); e.g. loopback only:\n"
       "  CYCLONEDDS_URI='<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces></General>'");
@@ -113,6 +123,10 @@ int main(int argc, char** argv) {
     if (load_log->count()) config.load_log_s = flags.load_log_s;
     if (level->count()) config.log_level = flags.log_level;
     if (hints->count()) config.address_hints = flags.address_hints;
+    if (data->count()) config.data_dir = flags.data_dir;
+    if (job_workers->count()) config.job_workers = flags.job_workers;
+    if (job_lease->count()) config.job_lease_s = flags.job_lease_s;
+    if (job_yield->count()) config.job_yield_load = flags.job_yield_load;
   }
   if (const std::string bad = rds::server::check_config(config); !bad.empty()) {
     std::fprintf(stderr, "rds-server: %s\n", bad.c_str());

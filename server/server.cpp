@@ -25,12 +25,14 @@ Expected<std::unique_ptr<Server>> Server::create(const ServerConfig& config) {
   if (s->config_.threads == 0) s->config_.threads = std::max(1u, std::thread::hardware_concurrency());
   if (const std::string bad = s->open_dds(); !bad.empty()) return Error{bad};
   s->pool_ = std::make_unique<WorkerPool>(s->config_.threads);
+  if (const std::string bad = s->open_jobs(); !bad.empty()) return Error{bad};
   s->announce();
   return s;
 }
 
 Server::~Server() {
   stop();
+  if (runner_) runner_->stop();
   if (pool_) pool_->stop();
 }
 
@@ -51,6 +53,8 @@ std::string Server::open_dds() {
                    "creating the state writer", &state_writer_},
         std::tuple{dds_create_writer(p, topics_.announce.get(), wire::announce_qos().get(), nullptr),
                    "creating the announcement writer", &announce_writer_},
+        std::tuple{dds_create_writer(p, topics_.job.get(), wire::job_qos().get(), nullptr),
+                   "creating the job writer", &job_writer_},
         std::tuple{dds_create_waitset(p), "creating the waitset", &waitset_},
         std::tuple{dds_create_guardcondition(p), "creating the stop guard", &stop_guard_}}) {
     if (bad = dds::make_into(h, what, *into); !bad.empty()) return bad;
@@ -74,6 +78,9 @@ void Server::stop() {
 void Server::run() {
   spdlog::info("rds-server {} serving on domain {}: {} sessions at most, {} worker threads, models from {}",
                config_.server_id, config_.domain_id, config_.capacity, config_.threads, config_.models_dir);
+  if (store_)
+    spdlog::info("job queue in {}/jobs.sqlite: {} job workers", config_.data_dir,
+                 runner_ ? config_.job_workers : 0);
   last_periodic_ = last_load_log_ = Clock::now();
   // At most 16 batches of 64 before the periodic work gets its turn: a flood of requests cannot starve the
   // announcement and the reclaim (nor keep a shutdown waiting).
@@ -94,6 +101,8 @@ void Server::run() {
   // tasks see stopping_), then every session is terminated.
   announce(true);
   take_requests();
+  if (runner_)
+    runner_->stop();  // running conditions end at their next IPO step; the jobs go back to the queue
   pool_->stop();
   std::vector<std::shared_ptr<Hosted>> all;
   {
@@ -242,6 +251,7 @@ void Server::announce(bool withdraw) {
   a.pid = getpid();
   a.missed = missed_total_;
   a.shutting_down = withdraw;
+  a.job_workers = !store_ ? -1 : runner_ ? config_.job_workers : 0;
   if (withdraw) {  // said first, then disposed: a client tells a shutdown from a lost server
     dds_write(announce_writer_.get(), &a);
     dds_writedispose(announce_writer_.get(), &a);
@@ -285,7 +295,7 @@ void Server::periodic() {
     const double worst_ms = worst_start_load_.take_ms();
     spdlog::info(
         "load: {} sessions ({} streaming) of {}, workers {:.0f} % busy, {} paced steps late in all{}", open,
-        streaming, config_.capacity, 100 * load_, missed_total_.load(),
+        streaming, config_.capacity, 100 * load_.load(), missed_total_.load(),
         worst_ms > 0 ? fmt::format(", the latest paced step since the last line started {:.2f} ms "
                                    "after it was due",
                                    worst_ms)

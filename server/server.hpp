@@ -14,6 +14,7 @@
 
 #include "idl/calls.hpp"
 #include "idl/endpoints.hpp"
+#include "jobs/job_runner.hpp"
 #include "server/server_config.hpp"
 #include "server/worker_pool.hpp"
 
@@ -55,12 +56,21 @@ class Server {
   wire::Reply reply_to(const wire::Call& call) const;
   Expected<RobotModelPtr> model_named(const std::string& name);
   std::vector<std::string> model_names() const;
+  // The job queue (job_host.cpp): the store and the workers, the job services, the progress topic.
+  std::string open_jobs();
+  void job_call(const wire::Call& call, wire::Reply& reply);
+  void publish_job(int64_t id);
+  bool jobs_may_start() const;
 
   ServerConfig config_;
   std::unique_ptr<WorkerPool> pool_;
   dds::Entity participant_, request_reader_, request_cond_, reply_writer_, state_writer_, announce_writer_,
       waitset_, stop_guard_;
   wire::Topics topics_;
+  dds::Entity job_writer_;
+  std::unique_ptr<jobs::JobStore> store_;    // (before the runner: it outlives the workers)
+  std::unique_ptr<jobs::JobRunner> runner_;  // none without --data or with --job-workers 0
+  std::shared_ptr<Strand> jobs_strand_ = std::make_shared<Strand>();  // the job services, in order
   std::atomic<bool> stopping_{false};
   std::mutex sessions_mutex_;
   std::unordered_map<uint64_t, std::shared_ptr<Hosted>> sessions_;
@@ -79,7 +89,7 @@ class Server {
     double take_ms() { return 1e-6 * static_cast<double>(ns.exchange(0)); }
   } worst_start_load_, worst_start_second_;
   uint64_t late_reported_ = 0;  // missed_total_ at the last "steps late" warning (dispatcher thread)
-  double load_ = 0;
+  std::atomic<double> load_{0};
   Clock::time_point started_ = Clock::now(), last_periodic_, last_load_log_;
 };
 

@@ -12,7 +12,8 @@ Expected<ServerConfig> read_config_file(const std::string& path, ServerConfig c)
     const nlohmann::json doc = parse_json_text(*text, path);
     const JsonNode root(doc, "");
     root.only_keys({"domain_id", "server_id", "capacity", "threads", "models_dir", "pace", "reclaim_s",
-                    "load_log_s", "log_level", "address_hints"});
+                    "load_log_s", "log_level", "address_hints", "data_dir", "job_workers", "job_lease_s",
+                    "job_yield_load"});
     if (auto v = root.find("domain_id")) c.domain_id = static_cast<int>(v->integer(0, 232));
     if (auto v = root.find("server_id")) c.server_id = v->string();
     if (auto v = root.find("capacity")) c.capacity = static_cast<int>(v->integer(1, 100000));
@@ -23,6 +24,10 @@ Expected<ServerConfig> read_config_file(const std::string& path, ServerConfig c)
     if (auto v = root.find("load_log_s")) c.load_log_s = v->number();
     if (auto v = root.find("log_level")) c.log_level = v->string();
     if (auto v = root.find("address_hints")) c.address_hints = v->string();
+    if (auto v = root.find("data_dir")) c.data_dir = v->string();
+    if (auto v = root.find("job_workers")) c.job_workers = static_cast<int>(v->integer(0, 256));
+    if (auto v = root.find("job_lease_s")) c.job_lease_s = v->number();
+    if (auto v = root.find("job_yield_load")) c.job_yield_load = v->number();
   } catch (const JsonError& e) {
     return Error{located_message(path, e)};
   }
@@ -40,6 +45,9 @@ std::string check_config(const ServerConfig& c) {
   if (!(c.pace >= 0) || c.pace > 1000) return "--pace: must be in [0, 1000] (0: as fast as possible)";
   if (!(c.reclaim_s > 0) || c.reclaim_s > 1e6) return "--reclaim: must be in (0, 1e6] s";
   if (!(c.load_log_s >= 0) || c.load_log_s > 1e6) return "--load-log: must be in [0, 1e6] s";
+  if (c.job_workers < 0 || c.job_workers > 256) return "--job-workers: must be in [0, 256]";
+  if (!(c.job_lease_s >= 1) || c.job_lease_s > 3600) return "--job-lease: must be in [1, 3600] s";
+  if (!(c.job_yield_load > 0) || c.job_yield_load > 1) return "--job-yield-load: must be in (0, 1]";
   for (const char* level : {"trace", "debug", "info", "warn", "error"})
     if (c.log_level == level) return {};
   return "--log-level: trace, debug, info, warn or error";

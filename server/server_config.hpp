@@ -18,6 +18,10 @@ struct ServerConfig {
   double load_log_s = 10;          // period of the load line in the log [s] (0: none)
   std::string log_level = "info";  // trace, debug, info, warn, error
   std::string address_hints;       // announced as they are (e.g. "lo 127.0.0.1")
+  std::string data_dir;            // the job queue's store (docs/jobs.md); "": no job queue
+  int job_workers = 1;             // job worker threads, [0, 256] (0: the queue takes jobs, none run here)
+  double job_lease_s = 30;         // a job's lease, renewed every third of it [s], [1, 3600]
+  double job_yield_load = 0.5;     // job workers start no condition while the sessions' load is above, (0, 1]
 };
 
 // The config file's values over `base`: "<file>: <pointer>: <what>" for an unknown key or a bad value.

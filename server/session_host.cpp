@@ -20,6 +20,19 @@ constexpr size_t kMaxModelJsonBytes = 1 << 20;
 void Server::route(wire::Call call) {
   if (call.service == rds_wire_INITIALIZE) return open_session(std::move(call));
   if (call.service == rds_wire_LIST_SESSIONS) return list_sessions(call);
+  if (wire::job_service(call.service)) {  // on their own strand: the store's disk never holds the dispatcher
+    return pool_->post(jobs_strand_, [this, call = std::move(call)] {
+      wire::Reply reply = reply_to(call);
+      reply.server_id = config_.server_id;
+      try {
+        job_call(call, reply);
+      } catch (const std::exception& e) {
+        reply.status = RrsStatus::InternalError;
+        reply.text = std::string(wire::service_name(call.service)) + ": " + e.what();
+      }
+      send(reply);
+    });
+  }
   std::shared_ptr<Hosted> h;
   {
     std::lock_guard lock(sessions_mutex_);

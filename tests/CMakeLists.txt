@@ -47,6 +47,9 @@ rds_test(rds_server_tests SOURCES server/server_session_test.cpp server/server_s
 target_compile_definitions(rds_server_tests PRIVATE RDS_TEST_CLIENT="$<TARGET_FILE:rds_test_client>")
 add_dependencies(rds_server_tests rds-server rds_test_client)
 rds_test(rds_server_parts_tests SOURCES server/server_parts_test.cpp LIBS rds_server_core)
+rds_test(rds_server_jobs_tests SOURCES server/server_jobs_test.cpp LIBS rds_client rds_jobs SQLite::SQLite3
+         nlohmann_json::nlohmann_json)
+add_dependencies(rds_server_jobs_tests rds-server)
 
 # The install tree: find_package(rds) from a fresh prefix builds and runs client_cpp/examples/olp_loop.
 if(RDS_SANITIZE)

@@ -12,5 +12,6 @@ void add_plan_command(CLI::App& app);         // plan
 void add_simulate_command(CLI::App& app);     // simulate (local or --server)
 void add_remote_commands(CLI::App& app);      // servers, sessions
 void add_iso9283_command(CLI::App& app);      // iso9283 (plan, run)
+void add_job_command(CLI::App& app);          // job (submit, list, status, cancel, result, delete)
 
 }  // namespace rds::cli

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   rds::cli::add_simulate_command(app);
   rds::cli::add_remote_commands(app);
   rds::cli::add_iso9283_command(app);
+  rds::cli::add_job_command(app);
   rds::cli::strict_numbers(app);
   try {
     app.parse(argc, argv);

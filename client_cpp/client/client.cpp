@@ -36,6 +36,7 @@ ServerInfo info_of(const rds_wire_Announcement& a) {
   s.address_hints = a.address_hints;
   s.pid = a.pid;
   s.missed = a.missed;
+  s.job_workers = a.job_workers;
   return s;
 }
 
@@ -216,6 +217,9 @@ const dds::Guid& Client::id() const {
 double Client::default_timeout() const {
   return impl_->options.timeout_s;
 }
+dds_entity_t Client::participant() const {
+  return impl_->participant.get();
+}
 
 std::vector<ServerInfo> Client::servers() const {
   std::lock_guard lock(impl_->mutex);
@@ -360,40 +364,16 @@ std::unique_ptr<StateSubscription> Client::subscribe(uint64_t session) {
 
 std::optional<StateSample> StateSubscription::next(double timeout_s) {
   std::optional<StateSample> got;
-  const auto until =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
-  while (!got) {
-    dds::take_each<rds_wire_State>(
-        impl_->cond.get(),
-        [&](const rds_wire_State& w, const dds_sample_info_t& info) {
-          if (!info.valid_data) return;
-          got = StateSample{w.session,       w.step,         wire::from_wire(w.out),
-                            w.stream_status, w.cycle_time_s, w.stopped};
-        },
-        1);
-    if (got) break;
-    const auto left = until - Clock::now();
-    if (left <= Clock::duration::zero()) break;
-    dds_attach_t t;
-    dds_waitset_wait(impl_->waitset.get(), &t, 1,
-                     std::chrono::duration_cast<std::chrono::nanoseconds>(left).count());
-  }
+  dds::take_one<rds_wire_State>(impl_->cond.get(), impl_->waitset.get(), timeout_s,
+                                [&](const rds_wire_State& w) {
+                                  got = StateSample{w.session,       w.step,         wire::from_wire(w.out),
+                                                    w.stream_status, w.cycle_time_s, w.stopped};
+                                });
   return got;
 }
 
-}  // namespace rds::client
-
-namespace rds::client {
-
 bool StateSubscription::wait_matched(double timeout_s) {
-  const auto until =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
-  for (;;) {
-    dds_subscription_matched_status_t m;
-    if (dds_get_subscription_matched_status(impl_->reader.get(), &m) == 0 && m.current_count > 0) return true;
-    if (Clock::now() >= until) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  return dds::wait_matched(impl_->reader.get(), timeout_s);
 }
 
 }  // namespace rds::client

@@ -25,7 +25,8 @@ struct ServerInfo {
   double load = 0;  // busy fraction of its workers, [0, 1]
   std::string address_hints;
   long long pid = 0;
-  uint64_t missed = 0;  // paced streaming steps late since its start
+  uint64_t missed = 0;   // paced streaming steps late since its start
+  int job_workers = -1;  // its job queue's workers; -1: no job queue
 };
 
 struct ClientOptions {
@@ -76,6 +77,7 @@ class Client {
   std::unique_ptr<StateSubscription> subscribe(uint64_t session);
   const dds::Guid& id() const;
   double default_timeout() const;
+  dds_entity_t participant() const;  // (for readers of other topics: the job queue's progress)
 
  private:
   struct Impl;

@@ -31,11 +31,14 @@ enum class RrsStatus : int {
   ShuttingDown = -106,    // the server is stopping: the call was not run
   InternalError = -107,   // the session threw; it is left failed (the server goes on)
   Busy = -108,            // the session is streaming: only STOP_STREAM, GET_MESSAGE and TERMINATE
+  UnknownJob = -109,      // no such job in the server's queue (never submitted, or deleted)
+  NoJobQueue = -110,      // the job services: this server has no job queue (started without --data)
+  StoreFailed = -111,     // the job store could not read or write (its file and SQLite's reason)
   Timeout = -201,         // no reply within the call's timeout (the server is still there)
   ServerLost = -202,      // the server went away (its liveliness was lost) before replying
   NoServer = -203,        // no server discovered (or not the one asked for)
 };
-inline constexpr std::array<EnumName<RrsStatus>, 18> kRrsStatusNames = {{
+inline constexpr std::array<EnumName<RrsStatus>, 21> kRrsStatusNames = {{
     {RrsStatus::Ok, "ok"},
     {RrsStatus::FinalStep, "final step"},
     {RrsStatus::NeedMoreData, "need more data"},
@@ -51,6 +54,9 @@ inline constexpr std::array<EnumName<RrsStatus>, 18> kRrsStatusNames = {{
     {RrsStatus::ShuttingDown, "server shutting down"},
     {RrsStatus::InternalError, "internal error"},
     {RrsStatus::Busy, "busy"},
+    {RrsStatus::UnknownJob, "unknown job"},
+    {RrsStatus::NoJobQueue, "no job queue"},
+    {RrsStatus::StoreFailed, "store failed"},
     {RrsStatus::Timeout, "timeout"},
     {RrsStatus::ServerLost, "server lost"},
     {RrsStatus::NoServer, "no server"},
