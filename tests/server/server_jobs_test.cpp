@@ -17,6 +17,9 @@
 #include <nlohmann/json.hpp>
 
 #include "client_cpp/client/job_queue.hpp"
+#include "sim/model/load_model.hpp"
+#include "sim/rcs/program_json.hpp"
+#include "sim/session/program_runner.hpp"
 #include "tests/server/server_fixture.hpp"
 
 namespace rds::test {
@@ -268,6 +271,43 @@ TEST_F(JobServerTest, ACancelledRunningJobStopsAndStoresNothingMore) {
   EXPECT_EQ(cancelled.state, JobState::Cancelled);
   EXPECT_EQ(cancelled.conditions_done, done_at_cancel);
   EXPECT_LT(cancelled.conditions_done, 16);
+  EXPECT_EQ(server_->stop(), 0);
+}
+
+TEST_F(JobServerTest, JobWorkersStartNoConditionWhileInteractiveSessionsKeepTheServerBusy) {
+  const std::string data = fresh_dir("yield");
+  start(data, {"--threads", "1", "--job-workers", "1", "--job-yield-load", "0.5"});
+  auto c = connect();
+  // One session streaming as fast as it can keeps the one session worker busy (load 1); a stream that ends
+  // is started again at once.
+  const RobotModelPtr m = load_model_file(std::string(RDS_SOURCE_DIR) + "/models/puma560.json").value();
+  const Program p =
+      load_program(std::string(RDS_SOURCE_DIR) + "/models/programs/puma_corner.json", *m).value();
+  client::Client::Open o;
+  o.model_name = "puma560";
+  o.options.planner = p.settings;
+  auto [opened, session] = c->open(server_->id(), o);
+  ASSERT_TRUE(session) << opened.text;
+  std::atomic<bool> busy{true};
+  std::thread streamer([&] {
+    while (busy) {
+      session->start_stream(p, RunSetup{}, 0);  // (busy while one runs)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    session->stop_stream();
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // the load is measured over a second
+  JobQueue q(*c, server_->id(), "ann");
+  const int64_t id = q.submit(spec("[100, 90, 80]", "none"), "quick.json").jobs.front().id;
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // its runs take ~50 ms each when they may start
+  const JobInfo held = q.status(id).jobs.front();
+  busy = false;
+  streamer.join();
+  EXPECT_EQ(held.conditions_done, 0) << "a job worker ran while the sessions kept the server busy";
+  const JobInfo j = wait_all(q, {id}, 30).front();
+  EXPECT_EQ(j.state, JobState::Done) << j.error;
+  EXPECT_EQ(j.conditions_done, 3);
+  session.reset();
   EXPECT_EQ(server_->stop(), 0);
 }
 
