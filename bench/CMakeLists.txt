@@ -32,3 +32,11 @@ target_link_libraries(bench_server PRIVATE rds_client rds_session benchmark::ben
 target_compile_definitions(bench_server PRIVATE RDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                RDS_SERVER="$<TARGET_FILE:rds-server>")
 add_dependencies(bench_server rds-server)
+
+# The job queue (bench_queue.cpp): the default ISO 9283 grid through rds-server's job workers beside
+# `rds iso9283 --jobs 2` in one process, and the store's claim/result/finish rate.
+add_executable(bench_queue bench_queue.cpp)
+target_link_libraries(bench_queue PRIVATE rds_client rds_jobs benchmark::benchmark)
+target_compile_definitions(bench_queue PRIVATE RDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                              RDS_SERVER="$<TARGET_FILE:rds-server>" RDS_CLI="$<TARGET_FILE:rds>")
+add_dependencies(bench_queue rds-server rds)

@@ -231,6 +231,7 @@ void JobRunner::settle(const std::shared_ptr<Held>& h, std::unique_lock<std::mut
 void JobRunner::finish(Held& h) {
   const int64_t id = h.id();
   const std::string job = "job " + std::to_string(id);
+  const auto t0 = std::chrono::steady_clock::now();
   auto stored = store_.results(id);
   if (!stored) return note(job + ": " + stored.error());  // (the lease expires; another attempt finishes it)
   std::vector<nlohmann::json> runs, plots;
@@ -260,8 +261,11 @@ void JobRunner::finish(Held& h) {
     done = store_.finish(id, o_.worker_id, error);
   }
   if (!done) return note(job + ": " + done.error());
+  const double assembled = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   note(job + (error.empty() ? " done: " + std::to_string(stored->size()) + " conditions, " +
-                                  std::to_string(batch.failed) + " failed runs"
+                                  std::to_string(batch.failed) + " failed runs; results and report " +
+                                  std::to_string(files[1].data.size() / 1000) + " kB, assembled in " +
+                                  format_text("%.2f s", assembled)
                             : " failed: " + error));
 }
 

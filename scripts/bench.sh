@@ -14,7 +14,7 @@ generator=()
 if [ ! -f "$build/CMakeCache.txt" ] && command -v ninja >/dev/null; then generator=(-G Ninja); fi
 cmake -S "$root" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DRDS_BUILD_BENCH=ON \
   -DRDS_BUILD_TESTS=OFF >/dev/null
-cmake --build "$build" --target bench_kinematics bench_dynamics bench_ode bench_control bench_rcs bench_session bench_jobs ode_accuracy -j "${JOBS:-$(nproc)}"
+cmake --build "$build" --target bench_kinematics bench_dynamics bench_ode bench_control bench_rcs bench_session bench_jobs bench_queue ode_accuracy -j "${JOBS:-$(nproc)}"
 
 cpu="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
 echo "bench.sh: $(date -u +%F) | $cpu, $(nproc) cores | $(uname -sr) | $(. /etc/os-release && echo "$PRETTY_NAME")"
@@ -32,6 +32,11 @@ echo
 echo "=== bench_jobs (the ISO 9283 grid: one repetition, it takes a minute)"
 "$build/bench/bench_jobs" --benchmark_out="$build/bench_jobs.json" --benchmark_out_format=json "$@" 2>&1 \
   | tee "$build/bench_jobs.txt"
+
+echo
+echo "=== bench_queue (the grid through rds-server's job queue beside rds iso9283 --jobs 2; the store's rate)"
+"$build/bench/bench_queue" --benchmark_out="$build/bench_queue.json" --benchmark_out_format=json "$@" 2>&1 \
+  | tee "$build/bench_queue.txt"
 
 echo
 echo "=== summary (mean of $reps repetitions; p99 / max of single calls, worst repetition; µs)"
