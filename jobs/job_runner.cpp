@@ -262,11 +262,12 @@ void JobRunner::finish(Held& h) {
   }
   if (!done) return note(job + ": " + done.error());
   const double assembled = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  note(job + (error.empty() ? " done: " + std::to_string(stored->size()) + " conditions, " +
-                                  std::to_string(batch.failed) + " failed runs; results and report " +
-                                  std::to_string(files[1].data.size() / 1000) + " kB, assembled in " +
-                                  format_text("%.2f s", assembled)
-                            : " failed: " + error));
+  note(job + (error.empty()
+                  ? " done: " + std::to_string(stored->size()) + " conditions, " +
+                        std::to_string(batch.failed) + " failed runs; results.json and the report (" +
+                        std::to_string(files[1].data.size() / 1000) + " kB) assembled in " +
+                        format_text("%.2f s", assembled)
+                  : " failed: " + error));
 }
 
 void JobRunner::renew_leases() {
