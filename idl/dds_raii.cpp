@@ -42,6 +42,17 @@ Expected<Guid> guid_of(dds_entity_t entity) {
   return guid_of(g);
 }
 
+void FilteredReader::open(dds_entity_t participant, const dds_topic_descriptor_t* type,
+                          const char* topic_name, dds_topic_filter_arg_fn filter, void* arg,
+                          const dds_qos_t* qos) {
+  topic.reset(dds_create_topic(participant, type, topic_name, nullptr, nullptr));
+  dds_set_topic_filter_and_arg(topic.get(), filter, arg);
+  reader.reset(dds_create_reader(participant, topic.get(), qos, nullptr));
+  cond.reset(dds_create_readcondition(reader.get(), DDS_ANY_STATE));
+  waitset.reset(dds_create_waitset(participant));
+  dds_waitset_attach(waitset.get(), cond.get(), 0);
+}
+
 bool wait_matched(dds_entity_t reader, double timeout_s) {
   const dds_time_t until = dds_time() + static_cast<dds_duration_t>(timeout_s * 1e9);
   for (;;) {

@@ -146,4 +146,18 @@ bool take_one(dds_entity_t cond, dds_entity_t waitset, double timeout_s, F&& f) 
 // Until a writer has matched `reader` (samples written before are not seen), at most timeout_s.
 bool wait_matched(dds_entity_t reader, double timeout_s);
 
+// A reader whose samples are filtered where they arrive (on a topic entity of its own, so its cache holds
+// only what passes `filter(sample, arg)`; `arg` must outlive it), with a read condition on a waitset for
+// take_one. Declared in the order they must go.
+struct FilteredReader {
+  Entity topic, reader, cond, waitset;
+  void open(dds_entity_t participant, const dds_topic_descriptor_t* type, const char* topic_name,
+            dds_topic_filter_arg_fn filter, void* arg, const dds_qos_t* qos);
+  template <class T, class F>
+  bool take_one(double timeout_s, F&& f) {
+    return dds::take_one<T>(cond.get(), waitset.get(), timeout_s, std::forward<F>(f));
+  }
+  bool wait_matched(double timeout_s) { return dds::wait_matched(reader.get(), timeout_s); }
+};
+
 }  // namespace rds::dds

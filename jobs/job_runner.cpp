@@ -34,6 +34,7 @@ struct JobRunner::Held {
   int running = 0;
   std::atomic<bool> abort{false};  // the runs stop at their next IPO step
   Abort why = Abort::None;         // (under mutex_)
+  bool settling = false;           // a worker finishes, fails or releases it (under mutex_); held till then
   std::string error;               // Failed: the store's error, the job's reason
   int64_t id() const { return claim.job.id; }
 };
@@ -95,7 +96,7 @@ void JobRunner::work() {
     run_condition(*job, condition);
     std::unique_lock lock(mutex_);
     --job->running;
-    if (job->running == 0 && (job->pending.empty() || job->abort)) settle(job, lock);
+    if (job->running == 0 && !job->settling && (job->pending.empty() || job->abort)) settle(job, lock);
     job.reset();
   }
 }
@@ -105,8 +106,8 @@ bool JobRunner::next_condition(std::shared_ptr<Held>& job, size_t& condition) {
   for (;;) {
     if (stopping_) return false;
     // A job cancelled or lost while none of its conditions ran: nobody else settles it.
-    auto idle =
-        std::find_if(held_.begin(), held_.end(), [](const auto& h) { return h->abort && h->running == 0; });
+    auto idle = std::find_if(held_.begin(), held_.end(),
+                             [](const auto& h) { return h->abort && h->running == 0 && !h->settling; });
     if (idle != held_.end()) {
       settle(std::shared_ptr<Held>(*idle), lock);
       continue;
@@ -165,16 +166,13 @@ bool JobRunner::claim() {
        std::to_string(h->claim.job.attempts) + ": " + std::to_string(h->pending.size()) + " of " +
        std::to_string(stored->size()) + " conditions to run");
   if (o_.changed) o_.changed(id);
-  if (h->pending.empty()) {  // every result stored before a crash: only the finish is left
-    finish(*h);
-    return true;
-  }
-  std::lock_guard lock(mutex_);
+  std::unique_lock lock(mutex_);
   if (stopping_) {
     store_.release(id, worker);
     return false;
   }
   held_.push_back(h);
+  if (h->pending.empty()) settle(h, lock);  // every result stored before a crash: only the finish is left
   return true;
 }
 
@@ -198,18 +196,21 @@ void JobRunner::run_condition(Held& h, size_t k) {
     files.push_back({"traces/" + stem + ".csv", iso::trace_csv(spec, cycles.front())});
   }
   auto put = store_.put_result(h.id(), o_.worker_id, static_cast<int>(k), stored.dump(), files);
+  if (put && *put) {
+    if (o_.changed) o_.changed(h.id());
+    return;
+  }
   std::lock_guard lock(mutex_);
   if (!put) {  // the store cannot take it (a full disk): the job fails with the reason
     if (h.why == Abort::None) h.why = Abort::Failed, h.error = put.error(), h.abort = true;
-  } else if (!*put) {  // no longer held: cancelled (perhaps through another server) or its lease lost
+  } else {  // no longer held: cancelled (perhaps through another server) or its lease lost
     if (h.why == Abort::None) h.why = Abort::Lost, h.abort = true;
-  } else if (o_.changed) {
-    o_.changed(h.id());
   }
 }
 
 void JobRunner::settle(const std::shared_ptr<Held>& h, std::unique_lock<std::mutex>& lock) {
-  held_.remove(h);
+  // Still held meanwhile: its lease is renewed while the finish assembles a large job's results.
+  h->settling = true;
   const Abort why = h->why;
   lock.unlock();
   const std::string job = "job " + std::to_string(h->id());
@@ -226,6 +227,7 @@ void JobRunner::settle(const std::shared_ptr<Held>& h, std::unique_lock<std::mut
   }
   if (o_.changed) o_.changed(h->id());
   lock.lock();
+  held_.remove(h);
 }
 
 void JobRunner::finish(Held& h) {
@@ -261,6 +263,7 @@ void JobRunner::finish(Held& h) {
     done = store_.finish(id, o_.worker_id, error);
   }
   if (!done) return note(job + ": " + done.error());
+  if (!*done) return note(job + ": not finished here: it was cancelled meanwhile, or its lease lost");
   const double assembled = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   note(job + (error.empty()
                   ? " done: " + std::to_string(stored->size()) + " conditions, " +

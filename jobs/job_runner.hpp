@@ -64,7 +64,8 @@ class JobRunner {
   bool next_condition(std::shared_ptr<Held>& job, size_t& condition);
   bool claim();
   void run_condition(Held& job, size_t condition);
-  // The job's last condition is over (with `lock` on mutex_ held): finish, fail or release it.
+  // The job's last condition is over, or it stopped (with `lock` on mutex_ held): finish, fail or release
+  // it, then let it go.
   void settle(const std::shared_ptr<Held>& job, std::unique_lock<std::mutex>& lock);
   void finish(Held& job);
   void note(const std::string& line) const;

@@ -342,7 +342,7 @@ Reply Client::list_sessions(const std::string& server, double timeout_s) {
 
 struct StateSubscription::Impl {
   uint64_t session = 0;
-  dds::Entity topic, reader, cond, waitset;
+  dds::FilteredReader r;
 };
 
 StateSubscription::~StateSubscription() = default;
@@ -350,30 +350,22 @@ StateSubscription::~StateSubscription() = default;
 std::unique_ptr<StateSubscription> Client::subscribe(uint64_t session) {
   std::unique_ptr<StateSubscription> s(new StateSubscription);
   s->impl_ = std::make_unique<StateSubscription::Impl>();
-  auto& i = *s->impl_;
-  i.session = session;
-  const dds_entity_t p = impl_->participant.get();
-  i.topic.reset(dds_create_topic(p, &rds_wire_State_desc, wire::kStateTopic, nullptr, nullptr));
-  dds_set_topic_filter_and_arg(i.topic.get(), own_state, &i.session);
-  i.reader.reset(dds_create_reader(p, i.topic.get(), wire::state_qos().get(), nullptr));
-  i.cond.reset(dds_create_readcondition(i.reader.get(), DDS_ANY_STATE));
-  i.waitset.reset(dds_create_waitset(p));
-  dds_waitset_attach(i.waitset.get(), i.cond.get(), 0);
+  s->impl_->session = session;
+  s->impl_->r.open(impl_->participant.get(), &rds_wire_State_desc, wire::kStateTopic, own_state,
+                   &s->impl_->session, wire::state_qos().get());
   return s;
 }
 
 std::optional<StateSample> StateSubscription::next(double timeout_s) {
   std::optional<StateSample> got;
-  dds::take_one<rds_wire_State>(impl_->cond.get(), impl_->waitset.get(), timeout_s,
-                                [&](const rds_wire_State& w) {
-                                  got = StateSample{w.session,       w.step,         wire::from_wire(w.out),
-                                                    w.stream_status, w.cycle_time_s, w.stopped};
-                                });
+  impl_->r.take_one<rds_wire_State>(timeout_s, [&](const rds_wire_State& w) {
+    got = StateSample{w.session, w.step, wire::from_wire(w.out), w.stream_status, w.cycle_time_s, w.stopped};
+  });
   return got;
 }
 
 bool StateSubscription::wait_matched(double timeout_s) {
-  return dds::wait_matched(impl_->reader.get(), timeout_s);
+  return impl_->r.wait_matched(timeout_s);
 }
 
 }  // namespace rds::client

@@ -117,7 +117,7 @@ Expected<std::string> JobQueue::read(int64_t job, const std::string& file,
 
 struct JobWatch::Impl {
   std::string server;
-  dds::Entity topic, reader, cond, waitset;
+  dds::FilteredReader r;
 };
 
 JobWatch::~JobWatch() = default;
@@ -125,27 +125,21 @@ JobWatch::~JobWatch() = default;
 std::unique_ptr<JobWatch> JobQueue::watch() {
   std::unique_ptr<JobWatch> w(new JobWatch);
   w->impl_ = std::make_unique<JobWatch::Impl>();
-  auto& i = *w->impl_;
-  i.server = server_;
-  const dds_entity_t p = client_.participant();
-  i.topic.reset(dds_create_topic(p, &rds_wire_JobStatus_desc, wire::kJobTopic, nullptr, nullptr));
-  dds_set_topic_filter_and_arg(i.topic.get(), own_server, &i.server);
-  i.reader.reset(dds_create_reader(p, i.topic.get(), wire::job_qos().get(), nullptr));
-  i.cond.reset(dds_create_readcondition(i.reader.get(), DDS_ANY_STATE));
-  i.waitset.reset(dds_create_waitset(p));
-  dds_waitset_attach(i.waitset.get(), i.cond.get(), 0);
+  w->impl_->server = server_;
+  w->impl_->r.open(client_.participant(), &rds_wire_JobStatus_desc, wire::kJobTopic, own_server,
+                   &w->impl_->server, wire::job_qos().get());
   return w;
 }
 
 std::optional<jobs::JobInfo> JobWatch::next(double timeout_s) {
   std::optional<jobs::JobInfo> got;
-  dds::take_one<rds_wire_JobStatus>(impl_->cond.get(), impl_->waitset.get(), timeout_s,
-                                    [&](const rds_wire_JobStatus& w) { got = wire::from_wire(w); });
+  impl_->r.take_one<rds_wire_JobStatus>(timeout_s,
+                                        [&](const rds_wire_JobStatus& w) { got = wire::from_wire(w); });
   return got;
 }
 
 bool JobWatch::wait_matched(double timeout_s) {
-  return dds::wait_matched(impl_->reader.get(), timeout_s);
+  return impl_->r.wait_matched(timeout_s);
 }
 
 }  // namespace rds::client

@@ -3,7 +3,6 @@
 // errors of a missing, corrupt, newer or read-only data directory.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
-#include <sys/mount.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -14,6 +13,7 @@
 #include <thread>
 
 #include "jobs/job_store.hpp"
+#include "tests/fixtures/tmpfs.hpp"
 
 namespace rds::jobs {
 namespace {
@@ -262,23 +262,24 @@ TEST(JobStore, AMissingCorruptOrNewerStoreIsAClearErrorAtOpening) {
 }
 
 TEST(JobStore, AReadOnlyDataDirectoryIsAClearErrorAtOpening) {
-  if (geteuid() != 0) GTEST_SKIP() << "needs root to mount a read-only tmpfs (CI runs as root)";
+  if (!test::TmpfsMount::allowed()) GTEST_SKIP() << "needs root to mount a read-only tmpfs (CI runs as root)";
   const std::string dir = fresh_dir("readonly");
-  ASSERT_EQ(mount("tmpfs", dir.c_str(), "tmpfs", MS_RDONLY, "size=1m"), 0) << std::strerror(errno);
-  auto s = open_sqlite_store(dir);
-  umount(dir.c_str());
+  Expected<std::unique_ptr<JobStore>> s = Error{""};
+  {
+    const test::TmpfsMount ro(dir, "1m", true);
+    ASSERT_TRUE(ro.mounted()) << ro.error();
+    s = open_sqlite_store(dir);
+  }
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.error(), dir + ": the data directory is not writable");
 }
 
 TEST(JobStore, AFullDiskFailsTheWriteWithItsReasonAndLeavesTheStoreConsistent) {
-  if (geteuid() != 0) GTEST_SKIP() << "needs root to mount a size-limited tmpfs (CI runs as root)";
+  if (!test::TmpfsMount::allowed())
+    GTEST_SKIP() << "needs root to mount a size-limited tmpfs (CI runs as root)";
   const std::string dir = fresh_dir("full");
-  ASSERT_EQ(mount("tmpfs", dir.c_str(), "tmpfs", 0, "size=512k"), 0) << std::strerror(errno);
-  struct Unmount {
-    std::string d;
-    ~Unmount() { umount2(d.c_str(), MNT_DETACH); }
-  } unmount{dir};
+  const test::TmpfsMount full(dir, "512k");
+  ASSERT_TRUE(full.mounted()) << full.error();
   std::string failure;
   int stored = 0;
   {

@@ -5,7 +5,6 @@
 // while running; a missing, corrupt or read-only data directory refused at start-up; a disk that fills
 // mid-run failing the job with its reason and leaving the store consistent.
 #include <sqlite3.h>
-#include <sys/mount.h>
 
 #include <cstring>
 #include <filesystem>
@@ -20,6 +19,7 @@
 #include "sim/model/load_model.hpp"
 #include "sim/rcs/program_json.hpp"
 #include "sim/session/program_runner.hpp"
+#include "tests/fixtures/tmpfs.hpp"
 #include "tests/server/server_fixture.hpp"
 
 namespace rds::test {
@@ -335,24 +335,26 @@ TEST_F(JobServerTest, AMissingCorruptOrReadOnlyDataDirectoryIsRefusedAtStartUp) 
   EXPECT_EQ(bad, 1);
   EXPECT_NE(bad_err.find("--data: " + corrupt + "/jobs.sqlite: "), std::string::npos) << bad_err;
   EXPECT_NE(bad_err.find("not a database"), std::string::npos) << bad_err;
-  if (geteuid() != 0) GTEST_SKIP() << "the read-only case needs root to mount a read-only tmpfs (CI is root)";
+  if (!TmpfsMount::allowed())
+    GTEST_SKIP() << "the read-only case needs root to mount a read-only tmpfs (CI is root)";
   const std::string ro = fresh_dir("readonly");
-  ASSERT_EQ(mount("tmpfs", ro.c_str(), "tmpfs", MS_RDONLY, "size=1m"), 0) << std::strerror(errno);
-  auto [read_only, ro_err] = run_server("--data " + ro + domain);
-  umount(ro.c_str());
+  std::pair<int, std::string> refused;
+  {
+    const TmpfsMount mounted(ro, "1m", true);
+    ASSERT_TRUE(mounted.mounted()) << mounted.error();
+    refused = run_server("--data " + ro + domain);
+  }
+  auto [read_only, ro_err] = refused;
   EXPECT_EQ(read_only, 1);
   EXPECT_NE(ro_err.find("--data: " + ro + ": the data directory is not writable"), std::string::npos)
       << ro_err;
 }
 
 TEST_F(JobServerTest, ADiskThatFillsMidRunFailsTheJobWithItsReasonAndLeavesTheStoreConsistent) {
-  if (geteuid() != 0) GTEST_SKIP() << "needs root to mount a size-limited tmpfs (CI runs as root)";
+  if (!TmpfsMount::allowed()) GTEST_SKIP() << "needs root to mount a size-limited tmpfs (CI runs as root)";
   const std::string data = fresh_dir("full");
-  ASSERT_EQ(mount("tmpfs", data.c_str(), "tmpfs", 0, "size=1536k"), 0) << std::strerror(errno);
-  struct Unmount {
-    std::string d;
-    ~Unmount() { umount2(d.c_str(), MNT_DETACH); }
-  } unmount{data};
+  const TmpfsMount full(data, "1536k");
+  ASSERT_TRUE(full.mounted()) << full.error();
   start(data, {"--job-workers", "1"});
   auto c = connect();
   JobQueue q(*c, server_->id(), "ann");
