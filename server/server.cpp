@@ -292,14 +292,14 @@ void Server::periodic() {
       open = sessions_.size();
       for (auto& [id, h] : sessions_) streaming += h->mode == static_cast<int>(Mode::Streaming);
     }
-    const double worst_ms = worst_start_load_.take_ms();
+    const double worst_line_ms = worst_start_load_.take_ms();
     spdlog::info(
         "load: {} sessions ({} streaming) of {}, workers {:.0f} % busy, {} paced steps late in all{}", open,
         streaming, config_.capacity, 100 * load_.load(), missed_total_.load(),
-        worst_ms > 0 ? fmt::format(", the latest paced step since the last line started {:.2f} ms "
-                                   "after it was due",
-                                   worst_ms)
-                     : std::string());
+        worst_line_ms > 0 ? fmt::format(", the latest paced step since the last line started {:.2f} ms "
+                                        "after it was due",
+                                        worst_line_ms)
+                          : std::string());
   }
   last_periodic_ = now;
 }
