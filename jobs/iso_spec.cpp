@@ -146,7 +146,7 @@ void read_variation(const JsonNode& n, Variation& v) {
 void read_model(const JsonNode& model, const std::string& dir, ModelRefs refs, Spec& s) {
   Expected<RobotModelPtr> loaded = Error{""};
   if (model.raw().is_object()) {
-    s.model_file = "(inline)";
+    s.model_file = "inline";  // (the model document was in the spec)
     loaded = load_model_json(model.raw().dump(), "the model document");
   } else if (refs == ModelRefs::Names) {
     const std::string name = model.string();
