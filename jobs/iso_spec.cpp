@@ -151,10 +151,10 @@ void read_model(const JsonNode& model, const std::string& dir, ModelRefs refs, S
   } else if (refs == ModelRefs::Names) {
     const std::string name = model.string();
     if (!plain_file_name(name))
-      model.fail(
-          "a model name of the server's models directory (letters, digits, '-', '_', '.'; no path), "
-          "or the model document itself (got " +
-          model.shown() + ")");
+      model.fail(std::string("a model name of the server's models directory (letters, digits, '-', '_', "
+                             "'.'; no path), or the model document itself (got ")
+                     .append(model.shown())
+                     .append(")"));
     s.model_file = (std::filesystem::path(dir) / (name.ends_with(".json") ? name : name + ".json")).string();
     std::error_code ec;
     if (!std::filesystem::is_regular_file(s.model_file, ec))

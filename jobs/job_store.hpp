@@ -47,7 +47,7 @@ struct File {
 };
 struct FileInfo {
   std::string name;
-  int64_t size = 0;  // [bytes]
+  int64_t size = 0;    // [bytes]
   int condition = -1;  // the condition it came with; -1: the job's own (results.json, report.html)
 };
 struct Chunk {
@@ -72,7 +72,9 @@ class JobStore {
   // Requeues the jobs whose lease expired (failing those out of attempts), then gives `worker` the first
   // queued job by priority and age with a lease of lease_s; none when the queue is empty.
   virtual Expected<std::optional<Claim>> claim(const std::string& worker, double lease_s) = 0;
-  // Extends the lease; an error when the worker no longer holds it (expired and taken back, cancelled).
+  // Extends the lease; false when the worker no longer holds it: a claim took it back after its lease
+  // expired, or it was cancelled. (A lease that lapsed with nobody claiming meanwhile is still held: a stall,
+  // not a death, and only a claim acts on an expiry.)
   virtual Expected<bool> renew(int64_t id, const std::string& worker, double lease_s) = 0;
   // Condition k's result and the job's progress, in one transaction, while `worker` holds the lease; a
   // condition stored before is refused (nothing is stored twice).

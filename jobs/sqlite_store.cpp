@@ -187,11 +187,11 @@ class SqliteStore : public JobStore {
   Expected<bool> renew(int64_t id, const std::string& worker, double lease_s) override {
     const std::lock_guard lock(mutex_);
     const double now = o_.clock();
-    Stmt s(db_,
-           "UPDATE jobs SET lease_expires = ? WHERE id = ? AND state = 'running' AND lease_worker = ? AND "
-           "lease_expires >= ?");
+    // Held means running under this worker's name: a lease that lapsed without a claim taking the job back
+    // (a stall, not a death) is still this worker's; a claim that requeued it changed lease_worker.
+    Stmt s(db_, "UPDATE jobs SET lease_expires = ? WHERE id = ? AND state = 'running' AND lease_worker = ?");
     if (!s.ok()) return fail("renew");
-    s.bind(1, now + lease_s).bind(2, id).bind(3, worker).bind(4, now);
+    s.bind(1, now + lease_s).bind(2, id).bind(3, worker);
     if (s.step() != SQLITE_DONE) return fail("renew");
     return sqlite3_changes(db_) == 1;
   }
@@ -199,15 +199,14 @@ class SqliteStore : public JobStore {
   Expected<bool> put_result(int64_t id, const std::string& worker, int condition, const std::string& result,
                             const std::vector<File>& files) override {
     const std::lock_guard lock(mutex_);
-    const double now = o_.clock();
     if (!begin()) return fail("put_result");
     Stmt held(db_,
               "UPDATE jobs SET conditions_done = conditions_done + 1 WHERE id = ? AND state = 'running' AND "
-              "lease_worker = ? AND lease_expires >= ? AND ? >= 0 AND ? < conditions_total AND NOT EXISTS "
+              "lease_worker = ? AND ? >= 0 AND ? < conditions_total AND NOT EXISTS "
               "(SELECT 1 FROM results WHERE job = ? AND condition = ?)");
     if (!held.ok()) return rollback("put_result");
-    held.bind(1, id).bind(2, worker).bind(3, now).bind(4, int64_t{condition}).bind(5, int64_t{condition});
-    held.bind(6, id).bind(7, int64_t{condition});
+    held.bind(1, id).bind(2, worker).bind(3, int64_t{condition}).bind(4, int64_t{condition});
+    held.bind(5, id).bind(6, int64_t{condition});
     if (held.step() != SQLITE_DONE) return rollback("put_result");
     if (sqlite3_changes(db_) != 1) {  // not held, out of range or stored before: nothing changes
       sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);

@@ -110,8 +110,9 @@ TEST(JobRunner, AJobWhoseWorkerDiedResumesAtTheConditionsNotStored) {
   ASSERT_TRUE(opened.ok());
   JobStore& store = **opened;
   const int64_t id = submit(store, spec_text());
-  // A worker that stored condition 1 and died: its lease runs out in 0.2 s.
+  // A worker that stored condition 1 and died: its lease runs out 0.2 s after the claim.
   ASSERT_TRUE(store.claim("dead", 0.2)->has_value());
+  const auto claimed = std::chrono::steady_clock::now();
   // Its result as a worker stores it (run and plot), marked.
   auto checked = check_spec(spec_text(), "line.json", kModels);
   const iso::Task& t = checked->plan->tasks[1];
@@ -123,7 +124,7 @@ TEST(JobRunner, AJobWhoseWorkerDiedResumesAtTheConditionsNotStored) {
                                  {"simulated_s", simulated},
                                  {"plot", iso::report_run(checked->spec, *t.cube, *t.path, cycles.front())}};
   ASSERT_TRUE(*store.put_result(id, "dead", 1, marker.dump(), {{"traces/from_before.csv", "x"}}));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::this_thread::sleep_until(claimed + std::chrono::milliseconds(300));
   std::vector<std::string> log;
   JobRunner runner(store, options(1, &log));
   const JobInfo j = wait_over(store, id);

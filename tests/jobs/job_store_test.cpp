@@ -85,14 +85,16 @@ TEST(JobStore, AnExpiredLeaseRequeuesTheJobWhichResumesWithItsResultsAndFailsAft
   EXPECT_TRUE(*s.put_result(id, "w1", 0, "r0"));
   f.now += 5;
   EXPECT_TRUE(*s.renew(id, "w1", 10));  // now held until +15
-  f.now += 16;                          // w1 died: its lease is over
-  EXPECT_FALSE(*s.renew(id, "w1", 10));
-  EXPECT_FALSE(*s.put_result(id, "w1", 1, "late"));  // a worker past its lease stores nothing
-  auto again = s.claim("w2", 10);
+  f.now += 16;  // w1 stalled past its lease, and no claim took the job back meanwhile: still w1's
+  EXPECT_TRUE(*s.renew(id, "w1", 10));  // held until +10 from now
+  f.now += 11;                          // then w1 died
+  auto again = s.claim("w2", 10);       // the claim requeues the expired job and takes it
   ASSERT_TRUE(again->has_value());
   EXPECT_EQ((*again)->job.id, id);
   EXPECT_EQ((*again)->job.attempts, 2);
-  EXPECT_EQ((*again)->job.conditions_done, 1);  // resumes after condition 0
+  EXPECT_EQ((*again)->job.conditions_done, 1);       // resumes after condition 0
+  EXPECT_FALSE(*s.renew(id, "w1", 10));              // w1 no longer holds it ...
+  EXPECT_FALSE(*s.put_result(id, "w1", 1, "late"));  // ... nor stores anything
   EXPECT_EQ((*s.results(id))[0], "r0");
   f.now += 11;  // w2 dies too: out of attempts
   EXPECT_FALSE(s.claim("w3", 10)->has_value());
