@@ -41,12 +41,16 @@ std::string numbered(const char* prefix, int k) {
   return std::string(prefix).append(std::to_string(k));
 }
 
-// The line test under `speeds` (smooth, exact stop), with the ODE or without dynamics ("none": quick).
-std::string spec(const std::string& speeds, const std::string& dynamics = "ode") {
+// The line test under `speeds` (smooth, exact stop), with the ODE or without dynamics ("none": quick), traced
+// at the position-loop rate ("fine") or at the IPO cycle ("ipo": 48 times fewer samples to evaluate and
+// plot).
+std::string spec(const std::string& speeds, const std::string& dynamics = "ode",
+                 const std::string& trace = "fine") {
+  // (The cube as the search finds it, given: a submission and a claim then check it instead of searching.)
   return R"({"format": "rds-iso9283/1", "model": "puma560", "rated": {"vel_cp": 0.3}, "tests": ["line"],
-             "conditions": {"speed_pct": )" +
+             "cube": {"centre_m": [0.655, 0, 0], "side_m": 0.357}, "conditions": {"speed_pct": )" +
          speeds + R"(, "load_pct": [100], "planner": ["smooth"], "flyby": ["exact"], "dynamics": [")" +
-         dynamics + R"("]}})";
+         dynamics + R"("]}, "measurement": {"trace": ")" + trace + R"("}})";
 }
 
 class JobServerTest : public ::testing::Test {
@@ -163,7 +167,7 @@ TEST_F(JobServerTest, ThreeClientsSubmittingTwentyJobsEachOnTwoWorkersHaveEveryJ
       JobQueue q(*c, server_->id(), numbered("client", k));
       std::vector<int64_t> ids;
       for (int j = 0; j < 20; ++j) {
-        const client::Reply r = q.submit(spec("[100]", "none"), numbered("j", j) + ".json", j % 3);
+        const client::Reply r = q.submit(spec("[100]", "none", "ipo"), numbered("j", j) + ".json", j % 3);
         EXPECT_EQ(r.status, RrsStatus::Ok) << r.text;
         if (r.status == RrsStatus::Ok) ids.push_back(r.jobs.front().id);
       }
