@@ -42,15 +42,29 @@ std::string numbered(const char* prefix, int k) {
 }
 
 // The line test under `speeds` (smooth, exact stop), with the ODE or without dynamics ("none": quick), traced
-// at the position-loop rate ("fine") or at the IPO cycle ("ipo": 48 times fewer samples to evaluate and
+// at the position-loop rate or at the IPO cycle ("ipo": 48 times fewer samples to evaluate and
 // plot).
 std::string spec(const std::string& speeds, const std::string& dynamics = "ode",
-                 const std::string& trace = "fine") {
+                 const std::string& trace = "position_loop") {
   // (The cube as the search finds it, given: a submission and a claim then check it instead of searching.)
   return R"({"format": "rds-iso9283/1", "model": "puma560", "rated": {"vel_cp": 0.3}, "tests": ["line"],
              "cube": {"centre_m": [0.655, 0, 0], "side_m": 0.357}, "conditions": {"speed_pct": )" +
          speeds + R"(, "load_pct": [100], "planner": ["smooth"], "flyby": ["exact"], "dynamics": [")" +
          dynamics + R"("]}, "measurement": {"trace": ")" + trace + R"("}})";
+}
+
+// The queued job's id; 0 (and a failure) when the submission was refused.
+int64_t submit_ok(JobQueue& q, const std::string& text, const std::string& name) {
+  const client::Reply r = q.submit(text, name);
+  EXPECT_EQ(r.status, RrsStatus::Ok) << r.text;
+  return r.status == RrsStatus::Ok ? r.jobs.front().id : 0;
+}
+
+// The job's status; a failure (and an empty status) when the call fails.
+JobInfo status_of(JobQueue& q, int64_t id) {
+  const client::Reply r = q.status(id);
+  EXPECT_EQ(r.status, RrsStatus::Ok) << r.text;
+  return r.status == RrsStatus::Ok ? r.jobs.front() : JobInfo{};
 }
 
 class JobServerTest : public ::testing::Test {
@@ -127,7 +141,7 @@ TEST_F(JobServerTest, AJobRunsEndToEndAndItsFilesComeBackInChunksByteForByte) {
   EXPECT_EQ(progress.back(), 3);
   EXPECT_TRUE(std::is_sorted(progress.begin(), progress.end()));
   // Others may read it, but not cancel or delete it.
-  EXPECT_EQ(bob.status(queued.id).jobs.front().state, JobState::Done);
+  EXPECT_EQ(status_of(bob, queued.id).state, JobState::Done);
   EXPECT_EQ(bob.remove(queued.id).status, RrsStatus::NotOwner);
   EXPECT_EQ(bob.cancel(queued.id).status, RrsStatus::NotOwner);
   EXPECT_EQ(ann.cancel(queued.id).status, RrsStatus::WrongState);  // over: nothing to cancel
@@ -260,11 +274,11 @@ TEST_F(JobServerTest, ACancelledRunningJobStopsAndStoresNothingMore) {
   auto c = connect();
   JobQueue q(*c, server_->id(), "ann");
   const int64_t id =
-      q.submit(spec("[5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20]"), "slow.json")
-          .jobs.front()
-          .id;
-  const int64_t next = q.submit(spec("[100]", "none"), "next.json").jobs.front().id;
-  while (q.status(id).jobs.front().conditions_done < 1)
+      submit_ok(q, spec("[5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20]"), "slow.json");
+  const int64_t next = submit_ok(q, spec("[100]", "none"), "next.json");
+  ASSERT_TRUE(id > 0 && next > 0);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (status_of(q, id).conditions_done < 1 && std::chrono::steady_clock::now() < until)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   const client::Reply r = q.cancel(id);
   ASSERT_EQ(r.status, RrsStatus::Ok) << r.text;
@@ -272,7 +286,7 @@ TEST_F(JobServerTest, ACancelledRunningJobStopsAndStoresNothingMore) {
   const int done_at_cancel = r.jobs.front().conditions_done;
   const std::vector<JobInfo> after = wait_all(q, {next});  // the worker is free for the next one
   EXPECT_EQ(after.front().state, JobState::Done);
-  const JobInfo cancelled = q.status(id).jobs.front();
+  const JobInfo cancelled = status_of(q, id);
   EXPECT_EQ(cancelled.state, JobState::Cancelled);
   EXPECT_EQ(cancelled.conditions_done, done_at_cancel);
   EXPECT_LT(cancelled.conditions_done, 16);
@@ -303,9 +317,9 @@ TEST_F(JobServerTest, JobWorkersStartNoConditionWhileInteractiveSessionsKeepTheS
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // the load is measured over a second
   JobQueue q(*c, server_->id(), "ann");
-  const int64_t id = q.submit(spec("[100, 90, 80]", "none"), "quick.json").jobs.front().id;
+  const int64_t id = submit_ok(q, spec("[100, 90, 80]", "none"), "quick.json");
   std::this_thread::sleep_for(std::chrono::seconds(2));  // its runs take ~50 ms each when they may start
-  const JobInfo held = q.status(id).jobs.front();
+  const JobInfo held = status_of(q, id);
   busy = false;
   streamer.join();
   EXPECT_EQ(held.conditions_done, 0) << "a job worker ran while the sessions kept the server busy";
