@@ -15,6 +15,7 @@ endif()
 option(RDS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RDS_BUILD_BENCH "Build the Google Benchmark suite (bench/, needs MuJoCo)" OFF)
 option(RDS_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(RDS_TSAN "Build with ThreadSanitizer (scripts/test.sh --tsan)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -26,6 +27,10 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Werror=return-type)
 if(RDS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(RDS_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 # Every dependency is a Debian 12 package (scripts/install-deps.sh), found the CMake way.

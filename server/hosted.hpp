@@ -18,7 +18,7 @@ struct Hosted {
   uint64_t id = 0;
   dds::Guid owner;
   std::shared_ptr<Strand> strand = std::make_shared<Strand>();
-  std::string robot;
+  std::string robot;  // written once when the session opens, under the server's sessions_mutex_
   std::atomic<int> mode{static_cast<int>(Mode::OnDemand)};
   std::atomic<double> elapsed_s{0};
   std::atomic<uint64_t> steps{0}, missed{0};

@@ -99,7 +99,10 @@ void Server::open_session(wire::Call call) {
       auto opened = Session::initialize(model.value(), call.options);
       if (!opened) return refuse(RrsStatus::InvalidArgument, opened.error());
       h->session = std::move(opened).value();
-      h->robot = model.value()->name;
+      {
+        std::lock_guard lock(sessions_mutex_);  // LIST_SESSIONS reads it from the dispatcher (TSan found it)
+        h->robot = model.value()->name;
+      }
       r.session = h->id;
       r.rrs_version = Session::rrs_version;
       r.axes = model.value()->nq;
