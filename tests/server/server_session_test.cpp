@@ -195,7 +195,16 @@ TEST_F(ServerTest, TheCliSimulatesOnTheServerWithTheLocalRunsOutput) {
   EXPECT_EQ(slurp(dir + "r.json"), slurp(dir + "l.json"));
   EXPECT_EQ(slurp(dir + "r.csv"), slurp(dir + "l.csv"));
   EXPECT_GT(slurp(dir + "l.csv").size(), 100000u);
-  // A server that is not there: exit 1 with the servers seen.
+  // A server that is not there: exit 1 with the servers seen. (First the announcement, sent once a second,
+  // must say that the remote run's session has closed: 0/64.)
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  auto open_sessions = [&] {
+    for (const client::ServerInfo& s : client_->servers())
+      if (s.id == server_->id()) return s.sessions;
+    return -1;
+  };
+  while (open_sessions() != 0 && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   const std::string absent = " --server nowhere --wait 0.5 --domain " + std::to_string(domain_.domain());
   EXPECT_EQ(WEXITSTATUS(std::system((RDS_CLI + args + absent + " 2> " + dir + "e.txt").c_str())), 1);
   EXPECT_NE(slurp(dir + "e.txt")
