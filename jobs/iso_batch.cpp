@@ -21,9 +21,9 @@ nlohmann::json v3(const Vec3& v) {
 nlohmann::json cube_json(const Cube& cube) {
   const Plane plane = test_plane(cube);
   nlohmann::json corners = nlohmann::json::object(), poses = nlohmann::json::object();
-  for (int k = 1; k <= 8; ++k) corners["C" + std::to_string(k)] = v3(cube.corner(k));
+  for (int k = 1; k <= 8; ++k) corners[std::string("C").append(std::to_string(k))] = v3(cube.corner(k));
   const auto P = test_poses(cube);
-  for (int k = 0; k < 5; ++k) poses["P" + std::to_string(k + 1)] = v3(P[k]);
+  for (int k = 0; k < 5; ++k) poses[std::string("P").append(std::to_string(k + 1))] = v3(P[k]);
   return {{"centre_m", v3(cube.centre)},
           {"side_m", cube.side},
           {"tcp_abc_deg", v3(abc_from_rotation(cube.R_tool) / kDegToRad)},
@@ -135,6 +135,13 @@ std::string trace_csv(const Spec& spec, const CycleRun& cycle) {
   csv_header(csv, spec.model->nq);
   for (const StepOutput& o : cycle.steps) csv_row(csv, o);
   return csv.str();
+}
+
+std::vector<std::pair<std::string, std::string>> run_files(const Spec& spec, const Task& t,
+                                                           const CycleRun& first_cycle) {
+  const std::string stem = run_stem(t);
+  return {{std::string("programs/").append(stem).append(".json"), first_cycle.program + "\n"},
+          {std::string("traces/").append(stem).append(".csv"), trace_csv(spec, first_cycle)}};
 }
 
 Expected<Batch> run_spec(const Spec& spec, int jobs, const TaskDone& done, const Progress& progress) {

@@ -57,6 +57,10 @@ Expected<Batch> run_spec(const Spec& spec, int jobs, const TaskDone& done = {},
 std::string run_stem(const Task& t);
 // The first cycle's IPO steps as the CSV trace (sim/session/run_trace.hpp).
 std::string trace_csv(const Spec& spec, const CycleRun& cycle);
+// A run's files by their path under an output folder: programs/<stem>.json and traces/<stem>.csv (what
+// `rds iso9283 --out` writes and a job stores; docs/iso9283.md).
+std::vector<std::pair<std::string, std::string>> run_files(const Spec& spec, const Task& t,
+                                                           const CycleRun& first_cycle);
 
 // The results' description of the geometry (also `rds iso9283 plan`'s output).
 nlohmann::json cube_json(const Cube& cube);

@@ -191,9 +191,8 @@ void JobRunner::run_condition(Held& h, size_t k) {
   std::vector<File> files;
   if (!cycles.empty()) {
     stored["plot"] = iso::report_run(spec, *t.cube, *t.path, cycles.front());
-    const std::string stem = iso::run_stem(t);
-    files.push_back({"programs/" + stem + ".json", cycles.front().program + "\n"});
-    files.push_back({"traces/" + stem + ".csv", iso::trace_csv(spec, cycles.front())});
+    for (auto& [name, data] : iso::run_files(spec, t, cycles.front()))
+      files.push_back({name, std::move(data)});
   }
   auto put = store_.put_result(h.id(), o_.worker_id, static_cast<int>(k), stored.dump(), files);
   if (put && *put) {

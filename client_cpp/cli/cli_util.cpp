@@ -222,4 +222,9 @@ void write_text_file(const std::string& path, const std::string& flag, const std
   out.close();
 }
 
+std::string progress_bar(size_t done, size_t total, int width) {
+  const size_t filled = std::min(done, total) * static_cast<size_t>(width) / std::max<size_t>(total, 1);
+  return std::string("[").append(filled, '#').append(static_cast<size_t>(width) - filled, '.').append("]");
+}
+
 }  // namespace rds::cli

@@ -74,6 +74,9 @@ nlohmann::json to_json(const VecX& v);
 nlohmann::json to_json(const Eigen::MatrixXd& m);  // row-major nested arrays
 nlohmann::json pose_json(const Iso3& X);           // {"T", "position", "abc_deg", "quaternion_wxyz"}
 
+// "[#########.....]": `done` of `total` as a bar of `width` characters (the progress lines on a terminal).
+std::string progress_bar(size_t done, size_t total, int width = 30);
+
 // Prints j on stdout. A result is never printed with a non-finite number (JSON would show null): that throws
 // naming the field, exit 1.
 void print_json(const nlohmann::json& j);

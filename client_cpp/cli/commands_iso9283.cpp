@@ -87,10 +87,8 @@ struct RunArgs {
 
 // "[#######.......] 12/24 runs, 181 s simulated, 9 s" on one line of a terminal.
 void show_progress(size_t done, size_t total, double simulated, double wall) {
-  constexpr int kWidth = 30;
-  const int filled = static_cast<int>(kWidth * done / std::max<size_t>(total, 1));
-  std::fprintf(stderr, "\r[%s%s] %zu/%zu runs, %.0f s simulated, %.0f s ", std::string(filled, '#').c_str(),
-               std::string(kWidth - filled, '.').c_str(), done, total, simulated, wall);
+  std::fprintf(stderr, "\r%s %zu/%zu runs, %.0f s simulated, %.0f s ", progress_bar(done, total).c_str(),
+               done, total, simulated, wall);
 }
 
 void run_spec_cli(const RunArgs& a) {
@@ -106,9 +104,8 @@ void run_spec_cli(const RunArgs& a) {
     if (plots.size() <= t.index) plots.resize(t.index + 1);
     if (cycles.empty()) return;
     plots[t.index] = iso::report_run(*spec, *t.cube, *t.path, cycles.front());
-    const std::string stem = iso::run_stem(t);
-    write_text_file(a.out + "/programs/" + stem + ".json", "--out", cycles.front().program + "\n");
-    write_text_file(a.out + "/traces/" + stem + ".csv", "--out", iso::trace_csv(*spec, cycles.front()));
+    for (const auto& [name, data] : iso::run_files(*spec, t, cycles.front()))
+      write_text_file(a.out + "/" + name, "--out", data);
   };
   auto progress = [&](size_t n, size_t total, double simulated) {
     if (tty)

@@ -117,17 +117,17 @@ client::Reply checked(client::Reply r, const char* what) {
 
 // "[#########.....] 12/24 conditions, 1m20s, about 1m20s left" on one terminal line.
 void show_progress(const jobs::JobInfo& j) {
-  constexpr int kWidth = 30;
-  const int total = std::max(j.conditions_total, 1);
-  const int filled = kWidth * j.conditions_done / total;
   const double elapsed = j.started > 0 ? std::max(0.0, unix_now() - j.started) : 0.0;
   std::string left = "";
   if (j.conditions_done > 0 && j.conditions_done < j.conditions_total)
     left = format_text(", about %.0f s left",
                        elapsed / j.conditions_done * (j.conditions_total - j.conditions_done));
-  std::fprintf(stderr, "\r[%s%s] %d/%d conditions, %s, %.0f s%s   ", std::string(filled, '#').c_str(),
-               std::string(kWidth - filled, '.').c_str(), j.conditions_done, j.conditions_total,
-               std::string(to_string(j.state)).c_str(), elapsed, left.c_str());
+  std::fprintf(stderr, "\r%s %d/%d conditions, %s, %.0f s%s   ",
+               progress_bar(static_cast<size_t>(std::max(j.conditions_done, 0)),
+                            static_cast<size_t>(std::max(j.conditions_total, 0)))
+                   .c_str(),
+               j.conditions_done, j.conditions_total, std::string(to_string(j.state)).c_str(), elapsed,
+               left.c_str());
 }
 
 // Until the job is over: progress samples, and a status every 2 s (a sample lost, the server restarted).

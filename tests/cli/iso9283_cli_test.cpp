@@ -8,15 +8,9 @@
 #include <vector>
 
 #include "cli_run.hpp"
+#include "../fixtures/temp_dir.hpp"
 
 namespace {
-
-std::string temp_dir(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "/" + name + "_" + std::to_string(getpid());
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
-}
 
 void write(const std::string& path, const std::string& text) {
   std::ofstream(path) << text;
@@ -91,7 +85,7 @@ long count_near(const Image& img, int r, int g, int b) {
 }
 
 TEST(Iso9283Cli, PlanPrintsTheCubePlanePosesAndPathsAndWritesThemAsPrograms) {
-  const std::string dir = temp_dir("iso_plan");
+  const std::string dir = rds::test::fresh_dir("iso_plan");
   const CliRun r = rds("iso9283 plan --model models/kr16.json --programs " + dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = r.json();
@@ -108,7 +102,7 @@ TEST(Iso9283Cli, PlanPrintsTheCubePlanePosesAndPathsAndWritesThemAsPrograms) {
 }
 
 TEST(Iso9283Cli, ABadSpecExits2NamingItsPointer) {
-  const std::string dir = temp_dir("iso_bad");
+  const std::string dir = rds::test::fresh_dir("iso_bad");
   write(dir + "/spec.json",
         R"({"format": "rds-iso9283/1", "model": ")" RDS_SOURCE_DIR R"(/models/puma560.json",
       "rated": {"vel_cp": 0.3}, "tests": ["line"], "conditions": {"load_pct": [100, 150]}})");
@@ -123,7 +117,7 @@ TEST(Iso9283Cli, ABadSpecExits2NamingItsPointer) {
 }
 
 TEST(Iso9283Cli, ARunWritesResultsTracesProgramsAndAReportChromiumRenders) {
-  const std::string dir = temp_dir("iso_run");
+  const std::string dir = rds::test::fresh_dir("iso_run");
   write(dir + "/spec.json",
         R"({"format": "rds-iso9283/1", "name": "cli test", "model": ")" RDS_SOURCE_DIR
         R"(/models/puma560.json", "tool": {"load": {"mass_kg": 2.5, "com_m": [0, 0, 0.05]}},

@@ -11,6 +11,7 @@
 
 #include "jobs/iso_report.hpp"
 #include "jobs/job_runner.hpp"
+#include "tests/fixtures/temp_dir.hpp"
 
 namespace rds::jobs {
 namespace {
@@ -18,10 +19,7 @@ namespace {
 const std::string kModels = std::string(RDS_SOURCE_DIR) + "/models";
 
 std::string fresh_dir(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "/runner_" + name + "_" + std::to_string(getpid());
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
+  return test::fresh_dir("runner_" + name);
 }
 
 // Three runs of the line test without dynamics (a kinematic run is quick and follows its command exactly).

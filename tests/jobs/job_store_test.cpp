@@ -13,16 +13,14 @@
 #include <thread>
 
 #include "jobs/job_store.hpp"
+#include "tests/fixtures/temp_dir.hpp"
 #include "tests/fixtures/tmpfs.hpp"
 
 namespace rds::jobs {
 namespace {
 
 std::string fresh_dir(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "/store_" + name + "_" + std::to_string(getpid());
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
+  return test::fresh_dir("store_" + name);
 }
 
 struct Fixture {

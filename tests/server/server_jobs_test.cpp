@@ -19,6 +19,7 @@
 #include "sim/model/load_model.hpp"
 #include "sim/rcs/program_json.hpp"
 #include "sim/session/program_runner.hpp"
+#include "tests/fixtures/temp_dir.hpp"
 #include "tests/fixtures/tmpfs.hpp"
 #include "tests/server/server_fixture.hpp"
 
@@ -30,10 +31,7 @@ using jobs::JobInfo;
 using jobs::JobState;
 
 std::string fresh_dir(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "/server_jobs_" + name + "_" + std::to_string(getpid());
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
+  return test::fresh_dir("server_jobs_" + name);
 }
 
 // "client2" (GCC 12 warns of a literal + std::to_string: a false -Wrestrict).
