@@ -16,6 +16,9 @@ option(RDS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RDS_BUILD_BENCH "Build the Google Benchmark suite (bench/, needs MuJoCo)" OFF)
 option(RDS_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(RDS_TSAN "Build with ThreadSanitizer (scripts/test.sh --tsan)" OFF)
+# libFuzzer harnesses (tests/fuzz, scripts/fuzz.sh): needs clang (Debian clang-14 + libclang-rt-14-dev); every
+# library is built with the fuzzer's coverage and ASan + UBSan, the harnesses link libFuzzer's main.
+option(RDS_FUZZ "Build the libFuzzer harnesses (clang only)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -31,6 +34,14 @@ endif()
 if(RDS_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+endif()
+if(RDS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RDS_FUZZ needs clang: CC=clang-14 CXX=clang++-14 (scripts/fuzz.sh)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 # Every dependency is a Debian 12 package (scripts/install-deps.sh), found the CMake way.
@@ -70,6 +81,9 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/rdsConfigVersion.cmake CO
 install(FILES ${PROJECT_BINARY_DIR}/rdsConfig.cmake ${PROJECT_BINARY_DIR}/rdsConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rds)
 
+if(RDS_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 if(RDS_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

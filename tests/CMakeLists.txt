@@ -40,6 +40,7 @@ rds_test(rds_robustness_tests SOURCES robustness/hostile_input_test.cpp LIBS rds
 rds_test(rds_jobs_tests SOURCES jobs/iso_metrics_test.cpp jobs/iso_geometry_test.cpp jobs/iso_run_test.cpp
          jobs/job_store_test.cpp jobs/job_runner_test.cpp LIBS rds_jobs SQLite::SQLite3)
 add_subdirectory(mutation)
+add_subdirectory(fuzz)
 add_executable(rds_test_client server/test_client_main.cpp)
 target_link_libraries(rds_test_client PRIVATE rds_client)
 rds_test(rds_server_tests SOURCES server/server_session_test.cpp server/server_services_test.cpp
