@@ -1,6 +1,14 @@
 #include "idl/endpoints.hpp"
 
+#include <cstdlib>
+
 namespace rds::wire {
+
+std::string server_dds_config() {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  return (uri && *uri ? std::string(uri) + "," : std::string()) + "<Internal><MaxSampleSize>" +
+         std::to_string(kMaxSampleBytes) + "B</MaxSampleSize></Internal>";
+}
 
 Expected<Topics> make_topics(dds_entity_t participant) {
   struct Spec {

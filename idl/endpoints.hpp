@@ -4,6 +4,8 @@
 #include "idl/dds_raii.hpp"
 #include "idl/rds.h"
 
+#include <string>
+
 namespace rds::wire {
 
 inline constexpr const char* kRequestTopic = "rds_request";
@@ -19,6 +21,14 @@ inline constexpr dds_duration_t kLivelinessLease = DDS_MSECS(1500);
 inline constexpr int32_t kCallWindow = 256;
 // The state stream keeps this many steps per session for a slow reader (a gap in State.step shows a loss).
 inline constexpr int32_t kStateDepth = 64;
+// [bytes] The largest sample rds-server takes: a spec of JOB_SPEC_MAX and 64 KiB for the rest of its request
+// (every other valid request, and every reply, is smaller). Cyclone drops a larger one at its first fragment,
+// before anything is allocated for it, and tells the writer it is gone (docs/reliability.md "Faults").
+inline constexpr uint32_t kMaxSampleBytes = rds_wire_JOB_SPEC_MAX + (64u << 10);
+// [bytes] INITIALIZE's model document (the server refuses a larger one by its reply).
+inline constexpr size_t kMaxModelJsonBytes = 1 << 20;
+// The Cyclone configuration of rds-server's domain: CYCLONEDDS_URI's (if set) with kMaxSampleBytes.
+std::string server_dds_config();
 
 struct Topics {
   dds::Entity request, reply, state, announce, job;

@@ -29,8 +29,8 @@ done
 command -v clang++-14 >/dev/null || { echo "fuzz.sh: clang++-14 missing (scripts/install-deps.sh)" >&2; exit 1; }
 
 out=build/fuzz
-CC=clang-14 CXX=clang++-14 cmake -S . -B "$out" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
-  -DCMAKE_C_FLAGS_DEBUG="-O1 -g" -DRDS_FUZZ=ON -DRDS_BUILD_TESTS=OFF >/dev/null
+CC=clang-14 CXX=clang++-14 cmake -S . -B "$out" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O2 -g" \
+  -DCMAKE_C_FLAGS_DEBUG="-O2 -g" -DRDS_FUZZ=ON -DRDS_BUILD_TESTS=OFF >/dev/null
 cmake --build "$out" -j "$(nproc)" --target $(printf 'fuzz_%s ' "${harnesses[@]}")
 
 # Seeds: the shipped files and tests/fuzz/corpus (the wire's are written by its harness: CDR of these types).

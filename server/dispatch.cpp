@@ -125,8 +125,8 @@ RrsStatus run(Session& s, const wire::Call& c, wire::Reply& r) {
 void execute(Session& s, const wire::Call& c, wire::Reply& reply) {
   const uint64_t queued = s.messages_queued();
   reply.status = run(s, c, reply);
-  if (static_cast<int>(reply.status) < 0 && reply.text.empty() && s.messages_queued() > queued) {
-    const RcsMessage* m = s.newest_message();  // what the failure queued; GET_MESSAGE still returns it
+  const RcsMessage* m = s.message_since(queued);  // what a failure queued; GET_MESSAGE still returns it
+  if (static_cast<int>(reply.status) < 0 && reply.text.empty() && m) {
     reply.code = static_cast<int32_t>(m->code);
     reply.text = m->text;
   } else if (static_cast<int>(reply.status) < 0 && reply.code == 0) {

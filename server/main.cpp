@@ -1,5 +1,6 @@
 // rds-server: hosts virtual robot controllers over DDS (docs/server.md). SIGTERM / SIGINT stop it within a
 // second: no new calls, queued ones answered "server shutting down", sessions terminated, exit 0.
+#include <malloc.h>
 #include <pthread.h>
 #include <signal.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -64,6 +65,11 @@ std::string default_models_dir(const char* argv0) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // One malloc arena (unless MALLOC_ARENA_MAX says otherwise). The workers free what Cyclone's threads
+  // allocated and the other way round; with an arena per thread each kept its own high-water mark and the
+  // resident set crept up under a steady load (+5 % over 640 000 calls), with one it stays flat (+1.3 %) at
+  // the same throughput (docs/reliability.md "Load").
+  if (!std::getenv("MALLOC_ARENA_MAX")) mallopt(M_ARENA_MAX, 1);
   rds::server::ServerConfig config;
   config.models_dir = default_models_dir(argv[0]);
   std::string config_file;

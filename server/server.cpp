@@ -1,5 +1,6 @@
 #include "server/server.hpp"
 
+#include <malloc.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -37,6 +38,12 @@ Server::~Server() {
 }
 
 std::string Server::open_dds() {
+  // The domain with CYCLONEDDS_URI's configuration and the server's sample size limit; one that exists
+  // already (another server in this process, a test's) is used as it is.
+  const dds_entity_t domain = dds_create_domain(config_.domain_id, wire::server_dds_config().c_str());
+  if (domain < 0 && domain != DDS_RETCODE_PRECONDITION_NOT_MET)
+    return dds::failure("creating the DDS domain", domain);
+  if (domain > 0) domain_ = dds::Entity(domain);
   std::string bad = dds::make_into(dds_create_participant(config_.domain_id, nullptr, nullptr),
                                    "creating the DDS participant", participant_);
   if (!bad.empty()) return bad;
@@ -264,6 +271,10 @@ void Server::periodic() {
   const auto now = Clock::now();
   load_ = pool_->take_load();
   announce();
+  // The free memory of every malloc arena back to the system: the server's threads (workers, Cyclone's) each
+  // allocate in an arena of their own and free what others allocated, and without this each arena would keep
+  // its high-water mark; the resident set then follows what is in use (docs/reliability.md "Load").
+  malloc_trim(0);
   // Clients silent for reclaim_s lose their on-demand sessions (a streaming session is in use).
   for (auto it = last_seen_.begin(); it != last_seen_.end();) {
     if (std::chrono::duration<double>(now - it->second).count() <= config_.reclaim_s) {

@@ -64,6 +64,7 @@ class Server {
 
   ServerConfig config_;
   std::unique_ptr<WorkerPool> pool_;
+  dds::Entity domain_;  // (first made, last deleted)
   dds::Entity participant_, request_reader_, request_cond_, reply_writer_, state_writer_, announce_writer_,
       waitset_, stop_guard_;
   wire::Topics topics_;

@@ -11,11 +11,7 @@
 #include "sim/model/load_model.hpp"
 
 namespace rds::server {
-namespace {
-
-constexpr size_t kMaxModelJsonBytes = 1 << 20;
-
-}  // namespace
+namespace {}  // namespace
 
 void Server::route(wire::Call call) {
   if (call.service == rds_wire_INITIALIZE) return open_session(std::move(call));
@@ -88,7 +84,7 @@ void Server::open_session(wire::Call call) {
       if (!call.model_json.empty() && !call.model_name.empty())
         return refuse(RrsStatus::InvalidArgument, "INITIALIZE: give model_name or model_json, not both");
       if (!call.model_json.empty()) {
-        if (call.model_json.size() > kMaxModelJsonBytes)
+        if (call.model_json.size() > wire::kMaxModelJsonBytes)
           return refuse(RrsStatus::InvalidArgument, "INITIALIZE: model_json is larger than 1 MiB");
         model = load_model_json(call.model_json, "machine data");
         if (!model) return refuse(RrsStatus::InvalidArgument, "INITIALIZE: " + model.error());
@@ -219,7 +215,8 @@ void Server::start_stream(const std::shared_ptr<Hosted>& h, const wire::Call& ca
   if (!started) {
     reply.status = RrsStatus::InvalidArgument;
     reply.text = "START_STREAM: " + started.error();
-    if (s.messages_queued() > queued) reply.code = static_cast<int32_t>(s.newest_message()->code);
+    const RcsMessage* m = s.message_since(queued);  // (the runner may have fetched it for its text)
+    reply.code = static_cast<int32_t>(m ? m->code : RcsCode::InvalidRequest);
     return;
   }
   h->runner.emplace(std::move(started).value());
@@ -247,7 +244,9 @@ void Server::stream_step(const std::shared_ptr<Hosted>& h) {
       const int32_t status = r.ok ? 1 : !r.stopped.empty() ? -1000 : static_cast<int32_t>(r.status);
       h->mode = static_cast<int>(r.ok ? Mode::StreamDone : Mode::Failed);  // before a reader hears of the end
       h->runner.reset();
-      publish(*h, StepOutput{}, status, r.cycle_time_s, r.stopped);  // the end: no step in it
+      // Why it failed: the runner's reason, or the session's message about it (which stays for GET_MESSAGE).
+      const RcsMessage* cause = r.ok || !r.stopped.empty() ? nullptr : h->session->newest_message();
+      publish(*h, StepOutput{}, status, r.cycle_time_s, cause ? cause->text : r.stopped);  // the end: no step
       spdlog::info("session {} stream ended: {} after {:.3f} s simulated", h->id,
                    r.ok                ? std::string("every motion executed")
                    : r.stopped.empty() ? to_string(r.status)

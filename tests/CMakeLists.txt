@@ -44,7 +44,8 @@ add_subdirectory(fuzz)
 add_executable(rds_test_client server/test_client_main.cpp)
 target_link_libraries(rds_test_client PRIVATE rds_client)
 rds_test(rds_server_tests SOURCES server/server_session_test.cpp server/server_services_test.cpp
-         server/server_robustness_test.cpp server/server_load_test.cpp LIBS rds_client)
+         server/server_robustness_test.cpp server/server_load_test.cpp server/server_faults_test.cpp
+         LIBS rds_client nlohmann_json::nlohmann_json)
 target_compile_definitions(rds_server_tests PRIVATE RDS_TEST_CLIENT="$<TARGET_FILE:rds_test_client>")
 add_dependencies(rds_server_tests rds-server rds_test_client)
 rds_test(rds_server_parts_tests SOURCES server/server_parts_test.cpp LIBS rds_server_core)

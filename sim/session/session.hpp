@@ -127,6 +127,13 @@ class Session {
   // The newest message queued (the one a failed call just queued), left in the queue; nullptr: none.
   const RcsMessage* newest_message() const { return messages_.empty() ? nullptr : &messages_.back(); }
   uint64_t messages_queued() const { return messages_total_; }  // ever queued (a failure adds one)
+  // The newest message if one was queued since messages_queued() was `before` and is still queued, else
+  // nullptr. (GET_MESSAGE takes the oldest, so a queue that is not empty ends with the last one queued.) A
+  // call may queue one and fetch it itself: START_STREAM's runner does, for its error text, and the wire
+  // fuzzer found the server then reading the empty queue.
+  const RcsMessage* message_since(uint64_t before) const {
+    return messages_total_ > before ? newest_message() : nullptr;
+  }
   // The queue keeps the newest this many messages (a client that never fetches them cannot grow it).
   static constexpr size_t kMaxQueuedMessages = 1000;
   const RobotModel& model() const { return *model_; }
