@@ -40,3 +40,10 @@ target_link_libraries(bench_queue PRIVATE rds_client rds_jobs benchmark::benchma
 target_compile_definitions(bench_queue PRIVATE RDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                               RDS_SERVER="$<TARGET_FILE:rds-server>" RDS_CLI="$<TARGET_FILE:rds>")
 add_dependencies(bench_queue rds-server rds)
+
+# Not a Google Benchmark and not in CI: rds-server soaked for --seconds (default 1800) by streams opened and
+# closed; its RSS, descriptors and threads must stay flat (bench/soak.cpp, docs/reliability.md "Soak").
+add_executable(rds_soak soak.cpp server_rig.cpp)
+target_link_libraries(rds_soak PRIVATE rds_client rds_session benchmark::benchmark)
+target_compile_definitions(rds_soak PRIVATE RDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RDS_SERVER="$<TARGET_FILE:rds-server>")
+add_dependencies(rds_soak rds-server)

@@ -21,6 +21,7 @@ packages=(
   libjs-d3             # the plots of the ISO 9283 report.html (inlined into the page)
   chromium fonts-dejavu-core  # tests: the report rendered headless, its screenshot checked
   zlib1g-dev           # tests: reading that screenshot (PNG)
+  clang-14 libclang-rt-14-dev  # scripts/fuzz.sh: libFuzzer with ASan + UBSan (tests/fuzz)
 )
 
 missing=()

@@ -20,23 +20,15 @@ using client::Reply;
 using test::ServerTest;
 using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
+using test::since;
+VecX home() {
+  return test::puma_start();
 }
-
 std::string source(const std::string& file) {
   return std::string(RDS_SOURCE_DIR) + "/" + file;
 }
-
-VecX home() {
-  return (VecX(6) << 10, 50, -135, 15, 40, -15).finished() * kDegToRad;
-}
-
 double rss_mib(pid_t pid) {
-  std::ifstream statm("/proc/" + std::to_string(pid) + "/statm");
-  double size = 0, resident = 0;
-  statm >> size >> resident;
-  return resident * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1 << 20);
+  return test::rss_bytes(pid) / (1 << 20);
 }
 
 // The Puma 560 with A2's speed loop a million times too stiff and its motor torque unlimited in practice: the

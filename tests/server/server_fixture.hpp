@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -18,6 +19,23 @@
 #include "client_cpp/client/client.hpp"
 
 namespace rds::test {
+
+inline double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The Puma 560 pose the server tests start from [rad].
+inline VecX puma_start() {
+  return (VecX(6) << 10, 50, -135, 15, 40, -15).finished() * kDegToRad;
+}
+
+// A process's resident set [bytes] (/proc/<pid>/statm's second field, in pages).
+inline double rss_bytes(pid_t pid) {
+  std::ifstream statm("/proc/" + std::to_string(pid) + "/statm");
+  double size = 0, resident = 0;
+  statm >> size >> resident;
+  return resident * static_cast<double>(sysconf(_SC_PAGESIZE));
+}
 
 // Loopback only, discovery of many processes per domain, a short lease: a killed process is noticed in ~2 s.
 inline const char* kLoopbackConfig =

@@ -109,13 +109,7 @@ TEST_F(LoadTest, SixteenClientsWithFourSessionsEachAllGetTheirOwnRun) {
   EXPECT_EQ(server_->stop(), 0) << "the server exits cleanly after the load";
 }
 
-// The server's resident set [bytes] (/proc/<pid>/statm's second field, in pages).
-double rss_bytes(pid_t pid) {
-  std::ifstream statm("/proc/" + std::to_string(pid) + "/statm");
-  double size = 0, resident = 0;
-  statm >> size >> resident;
-  return resident * static_cast<double>(sysconf(_SC_PAGESIZE));
-}
+using test::rss_bytes;
 
 // Calls per thread: 10 000 (the count); under the sanitizers (scripts/test.sh, CI) 1 000, the same
 // mix in a tenth of the time. RDS_LOAD_CALLS overrides it.
@@ -134,7 +128,7 @@ int calls_per_thread() {
 std::string drive(client::RemoteSession& s, int calls, std::vector<float>& latency_ms,
                   std::atomic<long>& done, int& queued_max) {
   int queued = 0;
-  const VecX a = (VecX(6) << 10, 50, -135, 15, 40, -15).finished() * kDegToRad;
+  const VecX a = test::puma_start();
   const VecX b = (VecX(6) << 25, 40, -120, 0, 55, 0).finished() * kDegToRad;
   for (int k = 0; k < calls; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -192,7 +186,7 @@ class HeavyLoadTest : public test::ServerTest {
 TEST_F(HeavyLoadTest, SixtyFourThreadsMakeTheirCallsWithNoErrorNoLostReplyAndFlatMemory) {
   constexpr int kClients = 16, kThreadsPerClient = 4, kThreads = kClients * kThreadsPerClient;
   const int calls = calls_per_thread();
-  const VecX home = (VecX(6) << 10, 50, -135, 15, 40, -15).finished() * kDegToRad;
+  const VecX home = test::puma_start();
   std::vector<std::unique_ptr<client::Client>> clients;
   for (int c = 0; c < kClients; ++c) {
     clients.push_back(connect(30));
@@ -291,6 +285,8 @@ TEST_F(HeavyLoadTest, SixtyFourThreadsMakeTheirCallsWithNoErrorNoLostReplyAndFla
   EXPECT_LT(growth, 0.05) << "the server's memory grew under a steady load";
   EXPECT_LT(pct(0.99), 250) << "p99 latency [ms]";  // (a bound a stall fails, not a performance target)
   for (auto& s : sessions) EXPECT_EQ(s->terminate().status, RrsStatus::Ok);
+  // A clean exit; under ASan this is also LeakSanitizer's verdict on the server after the load.
+  EXPECT_EQ(server_->stop(), 0) << "rds-server's exit status";
 }
 
 }  // namespace

@@ -13,12 +13,9 @@ using client::Reply;
 using test::ServerTest;
 using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
+using test::since;
 VecX home() {
-  return (VecX(6) << 10, 50, -135, 15, 40, -15).finished() * kDegToRad;
+  return test::puma_start();
 }
 
 TEST_F(ServerTest, OnlyTheOwnerDrivesASession) {
