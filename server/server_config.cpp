@@ -42,7 +42,7 @@ std::string check_config(const ServerConfig& c) {
       return "--server-id: letters, digits, '-', '_' and '.' only";
   if (c.capacity < 1 || c.capacity > 100000) return "--capacity: must be in [1, 100000]";
   if (c.threads < 0 || c.threads > 1024) return "--threads: must be in [0, 1024] (0: one per core)";
-  if (!(c.pace >= 0) || c.pace > 1000) return "--pace: must be in [0, 1000] (0: as fast as possible)";
+  if (!valid_pace(c.pace)) return "--pace: must be 0 (as fast as possible) or in [0.001, 1000]";
   if (!(c.reclaim_s > 0) || c.reclaim_s > 1e6) return "--reclaim: must be in (0, 1e6] s";
   if (!(c.load_log_s >= 0) || c.load_log_s > 1e6) return "--load-log: must be in [0, 1e6] s";
   if (c.job_workers < 0 || c.job_workers > 256) return "--job-workers: must be in [0, 256]";

@@ -24,6 +24,13 @@ struct ServerConfig {
   double job_yield_load = 0.5;     // job workers start no condition while the sessions' load is above, (0, 1]
 };
 
+// A streaming pace: 0 (as fast as possible) or [kPaceMin, kPaceMax] × real time. (Below kPaceMin a step's
+// due time would not fit the clock: the wire fuzzer sent 1e-320.)
+inline constexpr double kPaceMin = 1e-3, kPaceMax = 1000;
+inline bool valid_pace(double pace) {
+  return pace == 0 || (pace >= kPaceMin && pace <= kPaceMax);
+}
+
 // The config file's values over `base`: "<file>: <pointer>: <what>" for an unknown key or a bad value.
 Expected<ServerConfig> read_config_file(const std::string& path, ServerConfig base);
 // The values in their ranges; "" or "<option>: <what>".

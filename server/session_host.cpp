@@ -205,9 +205,11 @@ void Server::run_call(const std::shared_ptr<Hosted>& h, const wire::Call& call) 
 void Server::start_stream(const std::shared_ptr<Hosted>& h, const wire::Call& call, wire::Reply& reply) {
   Session& s = *h->session;
   const double pace = call.pace < 0 ? config_.pace : call.pace;
-  if (!(pace >= 0) || pace > 1000) {
+  if (!valid_pace(pace)) {
     reply.status = RrsStatus::InvalidArgument;
-    reply.text = "START_STREAM: pace must be in [0, 1000] (0: as fast as possible), or < 0: the server's";
+    reply.text =
+        "START_STREAM: pace must be 0 (as fast as possible), in [0.001, 1000] × real time, or < 0: the "
+        "server's";
     return;
   }
   const uint64_t queued = s.messages_queued();

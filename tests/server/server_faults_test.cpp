@@ -221,6 +221,26 @@ TEST_F(ServerTest, AStreamStartingOutsideTheLimitsIsRefusedWithItsCodeAndTheServ
   EXPECT_EQ(s->set_initial_position(home()).status, RrsStatus::Ok);  // the server and the session go on
 }
 
+TEST_F(ServerTest, AStreamPaceTooSmallForTheClockIsRefused) {
+  // The wire fuzzer's second finding (tests/fuzz/regressions/wire/denormal_pace.bin): at pace 1e-320 a step's
+  // due time was an infinite duration, cast to the clock's integer (undefined behaviour; in Release, a due
+  // time in the past, every step at once).
+  auto [r, s] = client_->open(server_->id(), model("puma560", DynamicsBackend::None));
+  ASSERT_TRUE(s);
+  Program p;
+  p.q_start = home();
+  MotionSpec m;
+  m.target.q = home();
+  p.motions = {m};
+  for (double pace : {1e-320, 1e-4, 1001.0, std::nan("")}) {
+    const Reply refused = s->start_stream(p, RunSetup{}, pace);
+    EXPECT_EQ(refused.status, RrsStatus::InvalidArgument) << pace;
+    EXPECT_NE(refused.text.find("[0.001, 1000]"), std::string::npos) << refused.text;
+  }
+  EXPECT_EQ(s->start_stream(p, RunSetup{}, 0.001).status, RrsStatus::Ok);  // the slowest pace there is
+  EXPECT_EQ(s->stop_stream().status, RrsStatus::Ok);
+}
+
 // A request sample as a raw writer sends it, from a participant of its own (no client library in between).
 struct RawRequester {
   dds::Entity participant, writer;
