@@ -4,9 +4,10 @@
 // real time, odd ones kinematic-only at 4× real time), read every sample to the end, terminate the
 // session, and again. Every 5 s the server's resident set, open file descriptors and threads are sampled.
 // Writes DIR/soak.csv and DIR/soak.svg (the three over time) and prints a line a minute. Exit 1 when a stream
-// failed, a call went unanswered, or the RSS, descriptors or threads were not flat: the last tenth of the run
-// against the first tenth after the first minute (warm-up), RSS within 5 %, descriptors and threads within 2.
-// Usage: rds_soak [--seconds S] [--out DIR]
+// failed, a call went unanswered (state samples a reader lost are counted, not failed), or the RSS,
+// descriptors or threads were not flat: the last tenth of the run against the first tenth after the first
+// minute (warm-up), RSS within 5 %, descriptors and threads within 2. Usage: rds_soak [--seconds S] [--out
+// DIR]
 #include <dirent.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -20,6 +21,7 @@
 #include <thread>
 
 #include "bench/server_rig.hpp"
+#include "idl/endpoints.hpp"
 #include "sim/model/load_model.hpp"
 #include "sim/rcs/program_json.hpp"
 
@@ -49,7 +51,8 @@ Sample sample_of(pid_t pid, double t, long cycles) {
 }
 
 // One client's loop until `until`: the number of streams run, or a failure.
-std::string run_client(int k, double until_s, Clock::time_point t0, std::atomic<long>& cycles) {
+std::string run_client(int k, double until_s, Clock::time_point t0, std::atomic<long>& cycles,
+                       std::atomic<long>& lost) {
   auto c = client::Client::connect({rig.domain, 30});
   if (!c.ok() || !c.value()->wait_for_server(kServerId, 30))
     return "client " + std::to_string(k) + ": no server";
@@ -71,7 +74,7 @@ std::string run_client(int k, double until_s, Clock::time_point t0, std::atomic<
       samples++;
       if (got->stream_status == 0) continue;
       if (got->stream_status != 1) return "a stream failed: " + got->stopped;
-      if (got->step != samples) return "a stream lost samples";
+      if (got->step != samples) lost += got->step - samples;  // (keep-last: a reader that fell behind)
       break;
     }
     if (s->terminate().status != RrsStatus::Ok) return "TERMINATE failed";
@@ -152,11 +155,11 @@ int main(int argc, char** argv) {
       spawn({RDS_SERVER, "--domain", std::to_string(rig.domain), "--server-id", kServerId, "--models",
              std::string(RDS_SOURCE_DIR) + "/models", "--log-level", "warn", "--load-log", "0"});
   const auto t0 = Clock::now();
-  std::atomic<long> cycles{0};
+  std::atomic<long> cycles{0}, lost{0};
   std::vector<std::string> failures(8);
   std::vector<std::thread> clients;
   for (int k = 0; k < 8; ++k)
-    clients.emplace_back([&, k] { failures[k] = run_client(k, seconds, t0, cycles); });
+    clients.emplace_back([&, k] { failures[k] = run_client(k, seconds, t0, cycles, lost); });
   std::vector<Sample> samples;
   for (double next = 0; seconds_since(t0) < seconds;) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));

@@ -36,9 +36,10 @@ cmake --build "$out" -j "$(nproc)" --target $(printf 'fuzz_%s ' "${harnesses[@]}
 # Seeds: the shipped files and tests/fuzz/corpus (the wire's are written by its harness: CDR of these types).
 declare -A seeds=([model]="models" [program]="models/programs tests/fuzz/corpus/program"
                   [spec]="tests/fuzz/corpus/spec")
-# Seconds an input may take before it is a hang. A spec searches its cube (up to 49 centres × 125 IK points)
-# and the wire's inputs are up to 16 round trips to the server, some of them such a spec: both get more.
-declare -A timeout=([model]=1 [program]=1 [spec]=5 [wire]=10)
+# Seconds an input may take in this instrumented build before it is a hang. The build runs Eigen's small
+# dynamic matrices 20-125 times slower than Release (docs/reliability.md "Time limits"): the limits are about
+# 1 s of Release time for a spec's cube search, far less for the rest.
+declare -A timeout=([model]=2 [program]=5 [spec]=30 [wire]=30)
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export RDS_FUZZ_DOMAIN=${RDS_FUZZ_DOMAIN:-230}  # the wire harness's server (tests use 100..229)

@@ -47,6 +47,7 @@ class Server {
   // A paced step started this long after it was due (the worst of a load-log period is logged).
   void note_start_delay(Clock::duration delay);
   void close_session(const std::shared_ptr<Hosted>& h, const char* why);
+  void forget_state(const Hosted& h);  // on the session's strand
   // Closes the client's sessions; idle: not those it is streaming (returns whether there are such).
   bool reclaim(const dds::Guid& client, bool idle);
   void periodic();

@@ -198,8 +198,11 @@ void Server::run_call(const std::shared_ptr<Hosted>& h, const wire::Call& call) 
     reply.text = h->broken;
     spdlog::error("session {}: {}", h->id, h->broken);
   }
-  if (call.service == rds_wire_TERMINATE) close_session(h, "terminated by its client");  // the slot is free
-  send(reply);                                                                           // before the reply
+  if (call.service == rds_wire_TERMINATE) {
+    close_session(h, "terminated by its client");  // the slot is free before the reply
+    forget_state(*h);
+  }
+  send(reply);  // before the reply
 }
 
 void Server::start_stream(const std::shared_ptr<Hosted>& h, const wire::Call& call, wire::Reply& reply) {
@@ -280,6 +283,16 @@ void Server::stream_step(const std::shared_ptr<Hosted>& h) {
   pool_->post_at(h->due, h->strand, [this, h] { stream_step(h); });
 }
 
+// The closed session's instance of the state topic is unregistered (on its strand, after its last sample):
+// Cyclone keeps every instance a writer has written until then, and a server that opens and closes sessions
+// for days would keep one per session ever streamed (the soak found its RSS growing by 1.2 KiB a session).
+void Server::forget_state(const Hosted& h) {
+  if (h.state_seq == 0) return;  // it never streamed a step
+  rds_wire_State key{};
+  key.session = h.id;
+  dds_unregister_instance(state_writer_.get(), &key);
+}
+
 void Server::close_session(const std::shared_ptr<Hosted>& h, const char* why) {
   {
     std::lock_guard lock(sessions_mutex_);
@@ -311,9 +324,10 @@ bool Server::reclaim(const dds::Guid& client, bool idle) {
   }
   for (const auto& h : owned) {
     close_session(h, why);
-    pool_->post(h->strand, [h] {
+    pool_->post(h->strand, [this, h] {
       if (h->session) h->session->terminate();
       h->runner.reset();
+      forget_state(*h);
     });
   }
   if (!owned.empty())

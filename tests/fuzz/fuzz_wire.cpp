@@ -128,12 +128,17 @@ wire::Reply Harness::call(rds_wire_Request& sample) {
   if (dds_write(writer.get(), &sample) < 0) finding("the request cannot be written");
   wire::Reply reply;
   bool got = false;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(kReplyTimeoutS);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto until = t0 + std::chrono::duration<double>(kReplyTimeoutS);
   while (!got && std::chrono::steady_clock::now() < until)
     dds::take_one<rds_wire_Reply>(cond.get(), waitset.get(), 0.5, [&](const rds_wire_Reply& r) {
       if (r.seq == seq) got = true, reply = wire::decode(r);
     });
   if (!got) finding(std::string("no reply to ") + wire::service_name(sample.call._d) + " in 20 s");
+  note(std::string(wire::service_name(sample.call._d)) + " answered in " +
+       std::to_string(
+           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()) +
+       " ms");
   return reply;
 }
 

@@ -241,6 +241,36 @@ TEST_F(ServerTest, AStreamPaceTooSmallForTheClockIsRefused) {
   EXPECT_EQ(s->stop_stream().status, RrsStatus::Ok);
 }
 
+TEST_F(ServerTest, AClosedSessionsStateInstanceIsUnregistered) {
+  // The soak found the server's RSS growing with every session it had streamed: Cyclone keeps each instance
+  // of the state topic (one per session) until the writer unregisters it. A reader of the whole topic sees
+  // the closed session's instance go not alive.
+  dds::Entity pp(dds_create_participant(domain_.domain(), nullptr, nullptr));
+  auto topics = wire::make_topics(pp.get());
+  ASSERT_TRUE(topics.ok());
+  dds::Entity reader(
+      dds_create_reader(pp.get(), topics.value().state.get(), wire::state_qos().get(), nullptr));
+  ASSERT_TRUE(dds::wait_matched(reader.get(), 10));
+  auto [r, s] = client_->open(server_->id(), model("puma560", DynamicsBackend::None));
+  ASSERT_TRUE(s);
+  ASSERT_EQ(s->set_initial_position(home()).status, RrsStatus::Ok);
+  ASSERT_GE(static_cast<int>(s->get_next_step().status), 0);  // a state sample: the instance exists
+  const uint64_t id = s->id();
+  ASSERT_EQ(s->terminate().status, RrsStatus::Ok);
+  bool alive_seen = false, gone = false;
+  const auto t0 = Clock::now();
+  while (!gone && since(t0) < 5) {
+    dds::take_each<rds_wire_State>(
+        reader.get(), [&](const rds_wire_State& st, const dds_sample_info_t& info) {
+          if (info.valid_data && st.session == id) alive_seen = true;
+          if (info.instance_state != DDS_ALIVE_INSTANCE_STATE) gone = true;  // (disposed: autodispose on unregister)
+        });
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_TRUE(alive_seen);
+  EXPECT_TRUE(gone) << "session " << id << "'s state instance is still registered after TERMINATE";
+}
+
 // A request sample as a raw writer sends it, from a participant of its own (no client library in between).
 struct RawRequester {
   dds::Entity participant, writer;
