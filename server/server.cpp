@@ -135,6 +135,11 @@ void Server::dispatch(const rds_wire_Request& r, const dds_sample_info_t& info) 
   }
   if (config_.server_id != r.server_id) return;  // for another server on the domain
   last_seen_[client] = Clock::now();
+  if (!left_.empty()) {  // (dispatcher thread: only it and periodic, also here, change left_)
+    std::lock_guard lock(matched_mutex_);
+    left_.erase(
+        client);  // a request after its writer went away: it is back (a lease that lapsed and came back)
+  }
   wire::Call call;
   const Problem bad = wire::decode(r, call);
   if (stopping_ || bad) {
@@ -180,6 +185,11 @@ void Server::send(const wire::Reply& reply) {
   // A reply written before this writer has matched the client's reader would be lost (dds.md §2.3): wait a
   // little for the match, as a new client's first request can arrive before it — once: a client whose reader
   // never matches (a broken or hostile one) must not cost 100 ms per request.
+  {
+    std::lock_guard lock(matched_mutex_);
+    if (left_.count(reply.client))
+      return;  // it has gone: its reader with it (and its instance is unregistered)
+  }
   if (!reader_matched(reply.client)) {
     bool wait = false;
     {
@@ -311,6 +321,10 @@ void Server::periodic() {
                                         "after it was due",
                                         worst_line_ms)
                           : std::string());
+  }
+  {
+    std::lock_guard lock(matched_mutex_);  // a client that left a minute ago has no call queued any more
+    std::erase_if(left_, [&](const auto& e) { return now - e.second > std::chrono::seconds(60); });
   }
   last_periodic_ = now;
 }

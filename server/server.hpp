@@ -81,6 +81,9 @@ class Server {
   std::mutex matched_mutex_;
   std::set<dds::Guid> matched_;    // clients whose reply reader the reply writer has matched
   std::set<dds::Guid> unmatched_;  // clients a reply has already waited for (the wait is once per client)
+  // Clients whose writer went away, since when (kept a minute; written on the dispatcher thread only, under
+  // matched_mutex_; send() reads it from the workers).
+  std::map<dds::Guid, Clock::time_point> left_;
   std::mutex models_mutex_;
   std::map<std::string, RobotModelPtr> models_;
   std::atomic<uint64_t> missed_total_{0};

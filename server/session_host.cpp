@@ -321,6 +321,12 @@ bool Server::reclaim(const dds::Guid& client, bool idle) {
     std::lock_guard lock(matched_mutex_);
     matched_.erase(client);
     unmatched_.erase(client);
+    if (!idle) left_[client] = Clock::now();  // no more replies to it (send)
+  }
+  if (!idle) {  // its instance of the reply topic goes (the writer would keep one per client ever served)
+    rds_wire_Reply key{};
+    key.client_hi = client.hi, key.client_lo = client.lo;
+    dds_unregister_instance(reply_writer_.get(), &key);
   }
   for (const auto& h : owned) {
     close_session(h, why);

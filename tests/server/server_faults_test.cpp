@@ -173,6 +173,26 @@ TEST_F(ServerTest, AClientKilledInTheMiddleOfItsCallsLosesItsSessionsAndTheOther
   while (steps_of_others(*client_, server_->id()) < 200 && since(t0) < 30)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   ASSERT_GE(steps_of_others(*client_, server_->id()), 200) << "the busy client never got going";
+  dds::Guid dead;
+  for (const auto& s : client_->list_sessions(server_->id()).sessions)
+    if (s.owner != client_->id()) dead = s.owner;
+  // A reader of every reply: the dead client's instance of the reply topic must go (the server unregisters
+  // it; a writer keeps each instance until then, one per client ever served).
+  dds::Entity pp(dds_create_participant(domain_.domain(), nullptr, nullptr));
+  auto topics = wire::make_topics(pp.get());
+  ASSERT_TRUE(topics.ok());
+  dds::Entity replies(dds_create_reader(pp.get(), topics.value().reply.get(),
+                                        dds::Qos().reliable().keep_last(1).get(), nullptr));
+  ASSERT_TRUE(dds::wait_matched(replies.get(), 10));
+  bool heard = false;  // (a reply to the busy client reached this reader: it knows the instance)
+  for (const auto t_heard = Clock::now(); !heard && since(t_heard) < 10;) {
+    dds::take_each<rds_wire_Reply>(replies.get(),
+                                   [&](const rds_wire_Reply& r, const dds_sample_info_t& info) {
+                                     heard |= info.valid_data && dds::Guid{r.client_hi, r.client_lo} == dead;
+                                   });
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(heard);
   kill(child, SIGKILL);  // with requests queued at the server and replies on their way to it
   waitpid(child, nullptr, 0);
   const auto killed = Clock::now();
@@ -197,6 +217,16 @@ TEST_F(ServerTest, AClientKilledInTheMiddleOfItsCallsLosesItsSessionsAndTheOther
     return open;
   }();
   EXPECT_LT(worst, 0.5) << "a call of ours waited behind the dead client's";
+  bool instance_gone = false;
+  for (int k = 0; k < 100 && !instance_gone; ++k) {
+    dds::take_each<rds_wire_Reply>(
+        replies.get(), [&](const rds_wire_Reply& r, const dds_sample_info_t& info) {
+          if (dds::Guid{r.client_hi, r.client_lo} == dead && info.instance_state != DDS_ALIVE_INSTANCE_STATE)
+            instance_gone = true;
+        });
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_TRUE(instance_gone) << "the dead client's reply instance is still registered";
   EXPECT_GE(static_cast<int>(mine->get_next_step().status), 0);
   std::printf("after the kill: %d calls of ours, the slowest %.1f ms\n", n, 1e3 * worst);
 }
@@ -254,20 +284,30 @@ TEST_F(ServerTest, AClosedSessionsStateInstanceIsUnregistered) {
   auto [r, s] = client_->open(server_->id(), model("puma560", DynamicsBackend::None));
   ASSERT_TRUE(s);
   ASSERT_EQ(s->set_initial_position(home()).status, RrsStatus::Ok);
-  ASSERT_GE(static_cast<int>(s->get_next_step().status), 0);  // a state sample: the instance exists
   const uint64_t id = s->id();
-  ASSERT_EQ(s->terminate().status, RrsStatus::Ok);
+  // Steps until one reaches the reader (the server writes state samples once its writer has matched a reader,
+  // which it may see a little after this reader saw it): the instance exists.
   bool alive_seen = false, gone = false;
+  const auto t_alive = Clock::now();
+  while (!alive_seen && since(t_alive) < 10) {
+    ASSERT_GE(static_cast<int>(s->get_next_step().status), 0);
+    dds::take_each<rds_wire_State>(reader.get(),
+                                   [&](const rds_wire_State& st, const dds_sample_info_t& info) {
+                                     if (info.valid_data && st.session == id) alive_seen = true;
+                                   });
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(alive_seen) << "no state sample of session " << id;
+  ASSERT_EQ(s->terminate().status, RrsStatus::Ok);
   const auto t0 = Clock::now();
   while (!gone && since(t0) < 5) {
-    dds::take_each<rds_wire_State>(
-        reader.get(), [&](const rds_wire_State& st, const dds_sample_info_t& info) {
-          if (info.valid_data && st.session == id) alive_seen = true;
-          if (info.instance_state != DDS_ALIVE_INSTANCE_STATE) gone = true;  // (disposed: autodispose on unregister)
-        });
+    dds::take_each<rds_wire_State>(reader.get(),
+                                   [&](const rds_wire_State& st, const dds_sample_info_t& info) {
+                                     if (st.session == id && info.instance_state != DDS_ALIVE_INSTANCE_STATE)
+                                       gone = true;
+                                   });
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  EXPECT_TRUE(alive_seen);
   EXPECT_TRUE(gone) << "session " << id << "'s state instance is still registered after TERMINATE";
 }
 
