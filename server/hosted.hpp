@@ -31,6 +31,7 @@ struct Hosted {
   double pace = 0;        // streaming: IPO cycles per ipo_cycle of wall time (0: as fast as possible)
   Clock::time_point due;  // streaming, paced: when the next step is due
   uint64_t state_seq = 0;
+  uint64_t stream_messages = 0;  // streaming: the session's messages_queued() when it started
 };
 
 }  // namespace rds::server

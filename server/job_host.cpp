@@ -136,8 +136,8 @@ void Server::job_call(const wire::Call& c, wire::Reply& r) {
       if (!removed) return store_failed(removed.error());
       rds_wire_JobStatus w{};
       wire::to_wire(*job, config_.server_id, w);
-      dds_unregister_instance(job_writer_.get(),
-                              &w);  // disposed and forgotten (the writer keeps no instance)
+      // Disposed and unregistered: the writer keeps no instance of a deleted job.
+      dds_unregister_instance(job_writer_.get(), &w);
       spdlog::info("{} deleted by {}", job_text(c.job), c.identity);
       return;
     }

@@ -135,10 +135,11 @@ void Server::dispatch(const rds_wire_Request& r, const dds_sample_info_t& info) 
   }
   if (config_.server_id != r.server_id) return;  // for another server on the domain
   last_seen_[client] = Clock::now();
-  if (!left_.empty()) {  // (dispatcher thread: only it and periodic, also here, change left_)
+  // A request after its writer went away: it is back (a lease that lapsed and came back). Only this thread
+  // changes left_, so it may look without the lock.
+  if (!left_.empty()) {
     std::lock_guard lock(matched_mutex_);
-    left_.erase(
-        client);  // a request after its writer went away: it is back (a lease that lapsed and came back)
+    left_.erase(client);
   }
   wire::Call call;
   const Problem bad = wire::decode(r, call);
@@ -187,8 +188,7 @@ void Server::send(const wire::Reply& reply) {
   // never matches (a broken or hostile one) must not cost 100 ms per request.
   {
     std::lock_guard lock(matched_mutex_);
-    if (left_.count(reply.client))
-      return;  // it has gone: its reader with it (and its instance is unregistered)
+    if (left_.count(reply.client)) return;  // gone, and its reader with it (its instance is unregistered)
   }
   if (!reader_matched(reply.client)) {
     bool wait = false;

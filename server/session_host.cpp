@@ -11,7 +11,6 @@
 #include "sim/model/load_model.hpp"
 
 namespace rds::server {
-namespace {}  // namespace
 
 void Server::route(wire::Call call) {
   if (call.service == rds_wire_INITIALIZE) return open_session(std::move(call));
@@ -202,7 +201,7 @@ void Server::run_call(const std::shared_ptr<Hosted>& h, const wire::Call& call) 
     close_session(h, "terminated by its client");  // the slot is free before the reply
     forget_state(*h);
   }
-  send(reply);  // before the reply
+  send(reply);
 }
 
 void Server::start_stream(const std::shared_ptr<Hosted>& h, const wire::Call& call, wire::Reply& reply) {
@@ -225,6 +224,7 @@ void Server::start_stream(const std::shared_ptr<Hosted>& h, const wire::Call& ca
     return;
   }
   h->runner.emplace(std::move(started).value());
+  h->stream_messages = s.messages_queued();
   h->pace = pace;
   h->mode = static_cast<int>(Mode::Streaming);
   spdlog::info("session {} streams {} motions ({})", h->id, call.program.motions.size(),
@@ -250,7 +250,8 @@ void Server::stream_step(const std::shared_ptr<Hosted>& h) {
       h->mode = static_cast<int>(r.ok ? Mode::StreamDone : Mode::Failed);  // before a reader hears of the end
       h->runner.reset();
       // Why it failed: the runner's reason, or the session's message about it (which stays for GET_MESSAGE).
-      const RcsMessage* cause = r.ok || !r.stopped.empty() ? nullptr : h->session->newest_message();
+      const RcsMessage* cause =
+          r.ok || !r.stopped.empty() ? nullptr : h->session->message_since(h->stream_messages);
       publish(*h, StepOutput{}, status, r.cycle_time_s, cause ? cause->text : r.stopped);  // the end: no step
       spdlog::info("session {} stream ended: {} after {:.3f} s simulated", h->id,
                    r.ok                ? std::string("every motion executed")
