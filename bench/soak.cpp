@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <iomanip>
 #include <mutex>
 #include <thread>
 
@@ -106,6 +107,7 @@ void write_svg(const std::string& path, const std::vector<Sample>& v) {
                           {"open file descriptors", [](const Sample& s) { return double(s.fds); }},
                           {"threads", [](const Sample& s) { return double(s.threads); }}};
   std::ofstream svg(path);
+  svg << std::fixed << std::setprecision(1);
   svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w + 80 << "' height='" << 3 * (h + 40) + 30
       << "' font-family='sans-serif' font-size='12'>\n<text x='10' y='18' font-size='14'>rds-server soak: "
       << t_end / 60 << " min, streams opened and closed by 8 clients</text>\n";
@@ -113,8 +115,9 @@ void write_svg(const std::string& path, const std::vector<Sample>& v) {
     const double y0 = 40 + p * (h + 40);
     double lo = 1e300, hi = -1e300;
     for (const Sample& s : v) lo = std::min(lo, panels[p].value(s)), hi = std::max(hi, panels[p].value(s));
-    lo = std::min(lo, 0.0), hi = std::max(hi * 1.1, lo + 1);
-    svg << "<text x='" << left << "' y='" << y0 - 6 << "'>" << panels[p].title << " (0 – " << hi
+    // From 0 for the RSS (its growth relative to the whole), tight around the counts (a change of one shows).
+    lo = p == 0 ? 0.0 : lo - 1, hi = p == 0 ? hi * 1.1 : hi + 1;
+    svg << "<text x='" << left << "' y='" << y0 - 6 << "'>" << panels[p].title << " (" << lo << " – " << hi
         << ")</text>\n"
         << "<rect x='" << left << "' y='" << y0 << "' width='" << w - left << "' height='" << h
         << "' fill='none' stroke='#999'/>\n<polyline fill='none' stroke='#1f77b4' stroke-width='1.5' "
@@ -187,6 +190,8 @@ int main(int argc, char** argv) {
   for (const std::string& f : failures)
     if (!f.empty()) std::printf("rds_soak: %s\n", f.c_str()), ok = false;
   const bool flat = rss1 <= 1.05 * rss0 && std::abs(fd1 - fd0) <= 2 && std::abs(th1 - th0) <= 2;
+  std::printf("rds_soak: %ld state samples lost by readers that fell behind (keep-last %d)\n", lost.load(),
+              wire::kStateDepth);
   std::printf(
       "rds_soak: %.0f min, %ld streams; first and last tenth after the first minute: RSS %.1f → %.1f MiB "
       "(%+.1f %%), fds %.0f → %.0f, threads %.0f → %.0f; server exit %d; %s (%s/soak.svg)\n",
