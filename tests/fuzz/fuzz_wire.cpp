@@ -31,7 +31,7 @@
 namespace rds::fuzz {
 namespace {
 
-constexpr double kReplyTimeoutS = 20;  // far beyond any reply (the slowest, JOB_SUBMIT, takes < 1 s)
+constexpr double kReplyTimeoutS = 20;  // [s] in the fuzz build (~100× slower than Release): ~0.2 s of Release
 constexpr const char* kServerId = "fuzz";
 
 const char* kLoopback =
