@@ -82,5 +82,5 @@ done
 {
   printf 'harness\texecutions\texec_per_s\tcoverage\tcorpus\tpeak_rss_mb\tended\n'
   for h in "${harnesses[@]}"; do stats "$h" | tee "$out/$h.tsv"; done
-} | column -t
+} | awk -F'\t' '{ printf "%-8s %11s %10s %9s %7s %12s  %s\n", $1, $2, $3, $4, $5, $6, $7 }'
 exit $status
