@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "cli_run.hpp"
 #include "../fixtures/temp_dir.hpp"
+#include "cli_run.hpp"
 
 namespace {
 

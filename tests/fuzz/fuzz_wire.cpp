@@ -25,6 +25,7 @@
 #include "idl/endpoints.hpp"
 #include "idl/wire_convert.hpp"
 #include "server/server.hpp"
+#include "tests/fixtures/dds_loopback.hpp"
 #include "tests/fuzz/fuzz_check.hpp"
 #include "tests/fuzz/wire_records.hpp"
 
@@ -33,11 +34,6 @@ namespace {
 
 constexpr double kReplyTimeoutS = 20;  // [s] in the fuzz build (~100× slower than Release): ~0.2 s of Release
 constexpr const char* kServerId = "fuzz";
-
-const char* kLoopback =
-    "<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces><AllowMulticast>false</AllowMulticast>"
-    "</General><Discovery><ParticipantIndex>auto</ParticipantIndex></Discovery>"
-    "<Tracing><Verbosity>warning</Verbosity><OutputFile>stderr</OutputFile></Tracing>";
 
 // The server and this client's endpoints, made once per process.
 struct Harness {
@@ -66,7 +62,7 @@ int domain_id() {
 }
 
 Harness::Harness() {
-  setenv("CYCLONEDDS_URI", kLoopback, 0);
+  setenv("CYCLONEDDS_URI", test::kLoopbackConfig, 0);
   spdlog::set_level(spdlog::level::err);  // (a session opened per input: the log would be most of the run)
   char dir[] = "/tmp/rds-fuzz-wire-XXXXXX";
   if (!mkdtemp(dir)) finding("cannot make the data directory");

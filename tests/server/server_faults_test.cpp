@@ -187,8 +187,8 @@ TEST_F(ServerTest, AClientKilledInTheMiddleOfItsCallsLosesItsSessionsAndTheOther
   bool heard = false;  // (a reply to the busy client reached this reader: it knows the instance)
   for (const auto t_heard = Clock::now(); !heard && since(t_heard) < 10;) {
     dds::take_each<rds_wire_Reply>(replies.get(),
-                                   [&](const rds_wire_Reply& r, const dds_sample_info_t& info) {
-                                     heard |= info.valid_data && dds::Guid{r.client_hi, r.client_lo} == dead;
+                                   [&](const rds_wire_Reply& w, const dds_sample_info_t& info) {
+                                     heard |= info.valid_data && dds::Guid{w.client_hi, w.client_lo} == dead;
                                    });
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -220,8 +220,8 @@ TEST_F(ServerTest, AClientKilledInTheMiddleOfItsCallsLosesItsSessionsAndTheOther
   bool instance_gone = false;
   for (int k = 0; k < 100 && !instance_gone; ++k) {
     dds::take_each<rds_wire_Reply>(
-        replies.get(), [&](const rds_wire_Reply& r, const dds_sample_info_t& info) {
-          if (dds::Guid{r.client_hi, r.client_lo} == dead && info.instance_state != DDS_ALIVE_INSTANCE_STATE)
+        replies.get(), [&](const rds_wire_Reply& w, const dds_sample_info_t& info) {
+          if (dds::Guid{w.client_hi, w.client_lo} == dead && info.instance_state != DDS_ALIVE_INSTANCE_STATE)
             instance_gone = true;
         });
     std::this_thread::sleep_for(std::chrono::milliseconds(20));

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "client_cpp/client/client.hpp"
+#include "tests/fixtures/dds_loopback.hpp"
 
 namespace rds::test {
 
@@ -36,15 +37,6 @@ inline double rss_bytes(pid_t pid) {
   statm >> size >> resident;
   return resident * static_cast<double>(sysconf(_SC_PAGESIZE));
 }
-
-// Loopback only, discovery of many processes per domain, a short lease: a killed process is noticed in ~2 s.
-inline const char* kLoopbackConfig =
-    "<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces><AllowMulticast>false</AllowMulticast>"
-    "</General>"
-    "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>60</"
-    "MaxAutoParticipantIndex>"
-    "<LeaseDuration>2s</LeaseDuration></Discovery>"
-    "<Tracing><Verbosity>warning</Verbosity><OutputFile>stderr</OutputFile></Tracing>";
 
 // A domain id in [100, 230) no other test process holds; the lock goes with the process.
 class DomainLock {
