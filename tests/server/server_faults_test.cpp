@@ -46,10 +46,12 @@ std::string unstable_puma() {
 TEST_F(ServerTest, ADivergingSessionBesideFourPacedStreamsLeavesThemOnPaceAndFailsWithItsCause) {
   const RobotModelPtr puma = load_model_file(source("models/puma560.json")).value();
   const Program program = load_program(source("models/programs/puma_corner.json"), *puma).value();
-  // The pace: real time, or slower where this build is (a sanitizer build), with 32× headroom per step (8×
-  // per stream, as the paced stream test has) for the four streams, the diverging sessions and the other
-  // tests beside them on two cores.
-  double rtf = 0, simulated_s = 0;
+  // The pace: real time, or slower where this build is (a sanitizer build). A stream's period must hold its
+  // longest step, not its mean one: the steps that plan the next motion take ~20× the median (in the
+  // sanitizer build 15-25 ms against 1 ms), and on two cores such a step of one stream can be queued behind
+  // two others' and the diverging calls. So: 32× headroom on the mean step and 4× on the longest, measured
+  // here in-process on the same program.
+  double rtf = 0, simulated_s = 0, longest_step_s = 0, ipo_cycle = 0;  // [s]
   {
     SessionOptions o;
     o.planner = program.settings;
@@ -57,12 +59,13 @@ TEST_F(ServerTest, ADivergingSessionBesideFourPacedStreamsLeavesThemOnPaceAndFai
     auto run = ProgramRunner::start(*s.value(), program, RunSetup{});
     StepOutput out;
     const auto t0 = Clock::now();
-    while (run.value().next(out)) {
-    }
+    for (auto t_step = t0; run.value().next(out); t_step = Clock::now())
+      longest_step_s = std::max(longest_step_s, since(t_step));
     simulated_s = run.value().result().simulated_s;
     rtf = simulated_s / since(t0);
+    ipo_cycle = s.value()->timing().ipo_cycle;
   }
-  const double pace = std::min(1.0, rtf / 32);
+  const double pace = std::min({1.0, rtf / 32, ipo_cycle / (4 * longest_step_s)});
   std::vector<std::unique_ptr<client::RemoteSession>> healthy;
   std::vector<std::unique_ptr<client::StateSubscription>> streams;
   for (int k = 0; k < 4; ++k) {
@@ -150,8 +153,10 @@ TEST_F(ServerTest, ADivergingSessionBesideFourPacedStreamsLeavesThemOnPaceAndFai
       EXPECT_EQ(s.missed, 0u) << "session " << s.session << " missed its pace";
     }
   }
-  std::printf("%d on-demand runs and %d streams diverged (\"%s\"; \"%s\") beside 4 streams at pace %.3f\n",
-              diverged, streams_failed, last_failure.c_str(), stream_failure.c_str(), pace);
+  std::printf(
+      "%d on-demand runs and %d streams diverged (\"%s\"; \"%s\") beside 4 streams at pace %.3f (longest "
+      "step %.1f ms)\n",
+      diverged, streams_failed, last_failure.c_str(), stream_failure.c_str(), pace, 1e3 * longest_step_s);
 }
 
 int steps_of_others(client::Client& c, const std::string& server, int* sessions = nullptr) {
