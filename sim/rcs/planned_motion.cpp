@@ -188,6 +188,25 @@ bool keeps_configuration(const Planning& p, const VecX& q_start) {
 
 // Uniform slow-down until the joints can follow: the path is kept, every joint's velocity scales by 1/k,
 // acceleration by 1/k², jerk by 1/k³ — so one stretch by LimitUse::stretch() suffices up to sampling.
+// A stretched walk that still needs more than kUnsettled× is not one the slow-down resolves: its sampled
+// joint speed does not fall with the path speed, as on a path through (or within a sample of) a singularity,
+// where a wrist joint turns by up to π between two samples however slow the path. Each further stretch would
+// walk ~kUnsettled× more samples up to the budget (the wire fuzzer found a LIN taking 2 s of a server's
+// worker to be refused so); in every resolvable motion of the tests the second walk needs at most 1.023×.
+constexpr double kUnsettled = 1.5;
+
+// The limit that sets a LimitUse's stretch: its axis, its kind and the factor of that limit it needs.
+struct Binding {
+  int axis;
+  const char* what;
+  double need;
+};
+Binding binding(const LimitUse& u) {
+  const double by_a = std::sqrt(u.a), by_j = std::cbrt(u.j);  // in stretch terms, as LimitUse::stretch()
+  if (u.v >= by_a && u.v >= by_j) return {u.axis_v, "velocity", u.v};
+  if (by_a >= by_j) return {u.axis_a, "acceleration", u.a};
+  return {u.axis_j, "jerk", u.j};
+}
 std::optional<std::vector<IpoSample>> plan_cartesian(const Planning& p, const VecX& q_start,
                                                      std::optional<CartesianMotion>& cart) {
   auto geometry = cartesian_geometry(p, q_start);
@@ -219,20 +238,22 @@ std::optional<std::vector<IpoSample>> plan_cartesian(const Planning& p, const Ve
     const LimitUse use = limit_use(p.model, samples, p.settings.ipo_cycle, sp.planner == ProfileKind::Smooth);
     if (attempt == 0) worst = use;
     last = use;
-    if (use.stretch() <= 1 + kLimitTolerance) break;
+    if (use.stretch() <= 1 + kLimitTolerance || (attempt > 0 && use.stretch() > kUnsettled)) break;
     duration = n * p.settings.ipo_cycle * use.stretch() * (1 + 1e-9);
   }
-  if (last.stretch() > 1 + 1e-6)  // the sampled use did not settle (a path closing in on a singularity)
+  if (last.stretch() > 1 + 1e-6) {  // the sampled use did not settle (a path closing in on a singularity)
+    const Binding b = binding(last);
     return p.refuse(RcsCode::JointSpeedExceeded,
-                    p.model.joint_names[last.axis_v] + " cannot follow the path even when slowed down");
+                    p.model.joint_names[b.axis] +
+                        format_text(" cannot follow the path even slowed down to %.3g× speed (it would still "
+                                    "need %.3g× its ",
+                                    programmed / duration, b.need) +
+                        b.what + " limit): the path passes through or too near a singularity");
+  }
   if (worst.stretch() > 1 + kLimitTolerance) {
-    const bool by_v = worst.v >= worst.a && worst.v >= worst.j;
-    const bool by_a = !by_v && worst.a >= worst.j;
-    const int axis = by_v ? worst.axis_v : by_a ? worst.axis_a : worst.axis_j;
-    const char* what = by_v ? "velocity" : by_a ? "acceleration" : "jerk";
-    const double need = by_v ? worst.v : by_a ? worst.a : worst.j;
-    const std::string text = p.model.joint_names[axis] + format_text(" would need %.3g× its ", need) + what +
-                             " limit at the programmed speed";
+    const Binding b = binding(worst);
+    const std::string text = p.model.joint_names[b.axis] + format_text(" would need %.3g× its ", b.need) +
+                             b.what + " limit at the programmed speed";
     if (p.settings.strict) return p.refuse(RcsCode::JointSpeedExceeded, text);
     p.warn(RcsCode::PathSpeedLowered,
            text + format_text(": the whole motion is slowed to %.3g× speed (%.4g s instead of %.4g s)",

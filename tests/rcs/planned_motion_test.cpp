@@ -123,6 +123,28 @@ TEST_F(PlannedMotionTest, LinTheJointsCannotFollowIsSlowedDownOrRefusedWhenStric
   EXPECT_EQ(test::RcsTest::codes(messages), std::vector<RcsCode>{RcsCode::JointSpeedExceeded});
 }
 
+TEST_F(PlannedMotionTest, ALinWhoseJointSpeedDoesNotFallWithThePathSpeedIsRefusedAfterOneStretch) {
+  // Found by the wire fuzzer: a LIN out of the wrist singularity (A5 = 0) that turns the tool. A4 jumps in
+  // the first cycle to the side the orientation leaves by, however slowly the path goes: the first walk
+  // asks for 154× slower, the walk at that speed for 2.5× more, and so on — eight walks up to the budget
+  // (208 000 samples, 2 s of a server's worker) before the refusal. Now refused after the second walk.
+  const VecX a = deg({17.188733853924695, -11.459155902616464, 22.918311805232928, 5.7295779513082321, 1e-9,
+                      -17.188733845545375});
+  Iso3 X = Iso3::Identity();
+  X.translation() = Vec3(0.5, 0.1, 0.2);
+  EXPECT_FALSE(plan(lin(X), a));
+  ASSERT_EQ(test::RcsTest::codes(messages), std::vector<RcsCode>{RcsCode::JointSpeedExceeded})
+      << messages[0].text;
+  const std::string& text = messages[0].text;
+  EXPECT_NE(text.find("motion 1 (LIN): A6 cannot follow the path even slowed down to "), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("the path passes through or too near a singularity"), std::string::npos) << text;
+  // The speed it was refused at is the first walk's answer (1/154), not that of a later one (≤ 1/400).
+  const double slowed = std::stod(text.substr(text.find("slowed down to ") + 15));
+  EXPECT_GT(slowed, 1.0 / 200) << text;
+  EXPECT_LT(slowed, 1.0 / 100) << text;
+}
+
 TEST_F(PlannedMotionTest, MotionsLastWholeIpoCyclesAndTheOverrideStretchesTime) {
   const VecX target = deg({-30, 20, -100, 60, -30, 90});
   const double exact = PtpMotion(*m, q0, target, ProfileKind::Smooth).duration();
