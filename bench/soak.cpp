@@ -64,7 +64,7 @@ std::string run_client(int k, double until_s, Clock::time_point t0, std::atomic<
   while (seconds_since(t0) < until_s) {
     auto [r, s] = c.value()->open(kServerId, o);
     if (!s) return "open: " + r.text;
-    auto stream = c.value()->subscribe(s->id());
+    auto stream = c.value()->subscribe(s->server(), s->id());
     if (!stream->wait_matched(10)) return "the state stream never matched";
     const client::Reply started = s->start_stream(rig.program, RunSetup{}, k % 2 ? 4 : 1);
     if (started.status != RrsStatus::Ok) return "START_STREAM: " + started.text;

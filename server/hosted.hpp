@@ -16,6 +16,7 @@ enum class Mode : int { OnDemand = 0, Streaming = 1, Failed = 2, StreamDone = 3 
 
 struct Hosted {
   uint64_t id = 0;
+  uint32_t slot = 0;  // its instance of the state topic (Server::take_slot)
   dds::Guid owner;
   std::shared_ptr<Strand> strand = std::make_shared<Strand>();
   std::string robot;  // written once when the session opens, under the server's sessions_mutex_

@@ -214,6 +214,8 @@ void Server::publish(Hosted& h, const StepOutput& out, int32_t stream_status, do
   if (dds_get_publication_matched_status(state_writer_.get(), &matched) == 0 && matched.current_count == 0)
     return;
   rds_wire_State s{};
+  wire::copy_text(s.server_id, config_.server_id);
+  s.slot = h.slot;
   s.session = h.id;
   s.step = h.state_seq;
   wire::to_wire(out, s.out);

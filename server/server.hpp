@@ -11,6 +11,7 @@
 #include <set>
 #include <string>
 #include <unordered_map>
+#include <vector>
 
 #include "idl/calls.hpp"
 #include "idl/endpoints.hpp"
@@ -47,7 +48,8 @@ class Server {
   // A paced step started this long after it was due (the worst of a load-log period is logged).
   void note_start_delay(Clock::duration delay);
   void close_session(const std::shared_ptr<Hosted>& h, const char* why);
-  void forget_state(const Hosted& h);  // on the session's strand
+  void forget_state(const Hosted& h);  // on the session's strand; gives its slot back
+  uint32_t take_slot();                // with sessions_mutex_ held
   // Closes the client's sessions; idle: not those it is streaming (returns whether there are such).
   bool reclaim(const dds::Guid& client, bool idle);
   void periodic();
@@ -77,6 +79,10 @@ class Server {
   std::mutex sessions_mutex_;
   std::unordered_map<uint64_t, std::shared_ptr<Hosted>> sessions_;
   uint64_t next_session_ = 1;
+  // The state topic's instances (Hosted::slot): a slot is given back once its session's last sample is
+  // written, so there are at most as many as sessions open at once plus those closing.
+  std::vector<uint32_t> free_slots_;
+  uint32_t next_slot_ = 0;
   std::map<dds::Guid, Clock::time_point> last_seen_;  // dispatcher thread only
   std::mutex matched_mutex_;
   std::set<dds::Guid> matched_;    // clients whose reply reader the reply writer has matched

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "idl/wire_convert.hpp"
 #include "server/dispatch.hpp"
 #include "server/hosted.hpp"
 #include "server/server.hpp"
@@ -61,6 +62,7 @@ void Server::open_session(wire::Call call) {
       return send(reply);
     }
     h->id = next_session_++;
+    h->slot = take_slot();
     h->owner = call.client;
     sessions_[h->id] = h;  // the slot is taken now; given back if the session cannot be opened
   }
@@ -70,6 +72,7 @@ void Server::open_session(wire::Call call) {
       {
         std::lock_guard lock(sessions_mutex_);
         sessions_.erase(h->id);
+        free_slots_.push_back(h->slot);  // it never wrote a state sample
       }
       h->closed = true;
       r.status = st;
@@ -284,14 +287,28 @@ void Server::stream_step(const std::shared_ptr<Hosted>& h) {
   pool_->post_at(h->due, h->strand, [this, h] { stream_step(h); });
 }
 
-// The closed session's instance of the state topic is unregistered (on its strand, after its last sample):
-// Cyclone keeps every instance a writer has written until then, and a server that opens and closes sessions
-// for days would keep one per session ever streamed (the soak found its RSS growing by 1.2 KiB a session).
+// The closed session's instance of the state topic is unregistered (on its strand, after its last sample:
+// the writer lets go of its history and readers see the instance end), then its slot is free for the next
+// session. Cyclone 0.10.2 keeps every key a writer has written even after the unregister (the writer
+// history's instance index does not release its key-map entry, ~250 B: fixed upstream in 0.11), so a key per
+// session made a server that opens and closes sessions for days grow by that much per session (the soak
+// found it with heaptrack); with the slot as the key the keys are as many as sessions hosted at once.
 void Server::forget_state(const Hosted& h) {
-  if (h.state_seq == 0) return;  // it never streamed a step
-  rds_wire_State key{};
-  key.session = h.id;
-  dds_unregister_instance(state_writer_.get(), &key);
+  if (h.state_seq > 0) {  // it wrote a state sample
+    rds_wire_State key{};
+    wire::copy_text(key.server_id, config_.server_id);
+    key.slot = h.slot;
+    dds_unregister_instance(state_writer_.get(), &key);
+  }
+  std::lock_guard lock(sessions_mutex_);
+  free_slots_.push_back(h.slot);
+}
+
+uint32_t Server::take_slot() {
+  if (free_slots_.empty()) return next_slot_++;
+  const uint32_t slot = free_slots_.back();
+  free_slots_.pop_back();
+  return slot;
 }
 
 void Server::close_session(const std::shared_ptr<Hosted>& h, const char* why) {

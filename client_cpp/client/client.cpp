@@ -22,8 +22,14 @@ bool own_reply(const void* sample, void* arg) {
   return r->client_hi == id->hi && r->client_lo == id->lo;
 }
 
+struct StateKey {
+  std::string server;
+  uint64_t session;
+};
 bool own_state(const void* sample, void* arg) {
-  return static_cast<const rds_wire_State*>(sample)->session == *static_cast<const uint64_t*>(arg);
+  const auto* s = static_cast<const rds_wire_State*>(sample);
+  const auto* want = static_cast<const StateKey*>(arg);
+  return s->session == want->session && want->server == s->server_id;
 }
 
 ServerInfo info_of(const rds_wire_Announcement& a) {
@@ -341,18 +347,18 @@ Reply Client::list_sessions(const std::string& server, double timeout_s) {
 }
 
 struct StateSubscription::Impl {
-  uint64_t session = 0;
+  StateKey key;
   dds::FilteredReader r;
 };
 
 StateSubscription::~StateSubscription() = default;
 
-std::unique_ptr<StateSubscription> Client::subscribe(uint64_t session) {
+std::unique_ptr<StateSubscription> Client::subscribe(const std::string& server, uint64_t session) {
   std::unique_ptr<StateSubscription> s(new StateSubscription);
   s->impl_ = std::make_unique<StateSubscription::Impl>();
-  s->impl_->session = session;
+  s->impl_->key = {server, session};
   s->impl_->r.open(impl_->participant.get(), &rds_wire_State_desc, wire::kStateTopic, own_state,
-                   &s->impl_->session, wire::state_qos().get());
+                   &s->impl_->key, wire::state_qos().get());
   return s;
 }
 

@@ -74,7 +74,8 @@ class Client {
   std::future<Reply> call_async(const std::string& server, Call call);
   Reply call(const std::string& server, Call call, double timeout_s = -1);
 
-  std::unique_ptr<StateSubscription> subscribe(uint64_t session);
+  // The state stream of `session` on `server` (a server's own id, not "auto": handles are per server).
+  std::unique_ptr<StateSubscription> subscribe(const std::string& server, uint64_t session);
   const dds::Guid& id() const;
   double default_timeout() const;
   dds_entity_t participant() const;  // (for readers of other topics: the job queue's progress)

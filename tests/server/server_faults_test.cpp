@@ -73,7 +73,7 @@ TEST_F(ServerTest, ADivergingSessionBesideFourPacedStreamsLeavesThemOnPaceAndFai
     o.options.planner = program.settings;
     auto [r, s] = client_->open(server_->id(), o);
     ASSERT_TRUE(s) << r.text;
-    streams.push_back(client_->subscribe(s->id()));
+    streams.push_back(client_->subscribe(s->server(), s->id()));
     ASSERT_TRUE(streams.back()->wait_matched(10));
     healthy.push_back(std::move(s));
   }
@@ -107,7 +107,7 @@ TEST_F(ServerTest, ADivergingSessionBesideFourPacedStreamsLeavesThemOnPaceAndFai
   auto [r1, on_demand] = other->open(server_->id(), bad);
   auto [r2, streamed] = other->open(server_->id(), bad);
   ASSERT_TRUE(on_demand && streamed) << r1.text << r2.text;
-  auto failed_stream = other->subscribe(streamed->id());
+  auto failed_stream = other->subscribe(streamed->server(), streamed->id());
   ASSERT_TRUE(failed_stream->wait_matched(10));
   Program moving = program;
   moving.q_start = home();
@@ -276,44 +276,52 @@ TEST_F(ServerTest, AStreamPaceTooSmallForTheClockIsRefused) {
   EXPECT_EQ(s->stop_stream().status, RrsStatus::Ok);
 }
 
-TEST_F(ServerTest, AClosedSessionsStateInstanceIsUnregistered) {
-  // The soak found the server's RSS growing with every session it had streamed: Cyclone keeps each instance
-  // of the state topic (one per session) until the writer unregisters it. A reader of the whole topic sees
-  // the closed session's instance go not alive.
+TEST_F(ServerTest, AClosedSessionsStateInstanceIsUnregisteredAndItsSlotTakenByTheNextSession) {
+  // The soak found the server's RSS growing with every session it had streamed: Cyclone 0.10 keeps each key
+  // a writer has written, and the state topic had one per session. Now its key is the session's slot on the
+  // server, unregistered when the session closes (a reader of the whole topic sees the instance go not
+  // alive) and taken by the next session: the keys stay as many as the sessions open at once.
   dds::Entity pp(dds_create_participant(domain_.domain(), nullptr, nullptr));
   auto topics = wire::make_topics(pp.get());
   ASSERT_TRUE(topics.ok());
   dds::Entity reader(
       dds_create_reader(pp.get(), topics.value().state.get(), wire::state_qos().get(), nullptr));
   ASSERT_TRUE(dds::wait_matched(reader.get(), 10));
+  // Steps until one of the session's samples reaches the reader (the server writes state samples once its
+  // writer has matched a reader, which it may see a little after this reader saw it): its slot.
+  auto slot_of = [&](client::RemoteSession& s) -> std::optional<uint32_t> {
+    std::optional<uint32_t> slot;
+    for (const auto t0 = Clock::now(); !slot && since(t0) < 10;) {
+      EXPECT_GE(static_cast<int>(s.get_next_step().status), 0);
+      dds::take_each<rds_wire_State>(
+          reader.get(), [&](const rds_wire_State& st, const dds_sample_info_t& info) {
+            if (info.valid_data && st.session == s.id() && server_->id() == st.server_id) slot = st.slot;
+          });
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return slot;
+  };
   auto [r, s] = client_->open(server_->id(), model("puma560", DynamicsBackend::None));
   ASSERT_TRUE(s);
   ASSERT_EQ(s->set_initial_position(home()).status, RrsStatus::Ok);
   const uint64_t id = s->id();
-  // Steps until one reaches the reader (the server writes state samples once its writer has matched a reader,
-  // which it may see a little after this reader saw it): the instance exists.
-  bool alive_seen = false, gone = false;
-  const auto t_alive = Clock::now();
-  while (!alive_seen && since(t_alive) < 10) {
-    ASSERT_GE(static_cast<int>(s->get_next_step().status), 0);
-    dds::take_each<rds_wire_State>(reader.get(),
-                                   [&](const rds_wire_State& st, const dds_sample_info_t& info) {
-                                     if (info.valid_data && st.session == id) alive_seen = true;
-                                   });
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  ASSERT_TRUE(alive_seen) << "no state sample of session " << id;
+  const std::optional<uint32_t> slot = slot_of(*s);
+  ASSERT_TRUE(slot) << "no state sample of session " << id;
   ASSERT_EQ(s->terminate().status, RrsStatus::Ok);
-  const auto t0 = Clock::now();
-  while (!gone && since(t0) < 5) {
-    dds::take_each<rds_wire_State>(reader.get(),
-                                   [&](const rds_wire_State& st, const dds_sample_info_t& info) {
-                                     if (st.session == id && info.instance_state != DDS_ALIVE_INSTANCE_STATE)
-                                       gone = true;
-                                   });
+  bool gone = false;
+  for (const auto t0 = Clock::now(); !gone && since(t0) < 5;) {
+    dds::take_each<rds_wire_State>(
+        reader.get(), [&](const rds_wire_State& st, const dds_sample_info_t& info) {
+          gone |= st.slot == *slot && info.instance_state != DDS_ALIVE_INSTANCE_STATE;
+        });
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   EXPECT_TRUE(gone) << "session " << id << "'s state instance is still registered after TERMINATE";
+  auto [r2, next] = client_->open(server_->id(), model("puma560", DynamicsBackend::None));
+  ASSERT_TRUE(next);
+  EXPECT_NE(next->id(), id);  // a new handle
+  ASSERT_EQ(next->set_initial_position(home()).status, RrsStatus::Ok);
+  EXPECT_EQ(slot_of(*next), slot) << "the next session writes a new instance of the state topic";
 }
 
 // A request sample as a raw writer sends it, from a participant of its own (no client library in between).

@@ -75,6 +75,36 @@ TEST_F(ServerTest, AProgramOverTheWireIsTheLocalRunNumberForNumber) {
   EXPECT_EQ(r.messages.size(), run_local.value().result().messages.size());
 }
 
+// Session handles are per server (each starts at 1): a subscriber of one server's session 1 gets its
+// samples only, not those of session 1 on another server of the domain.
+TEST_F(ServerTest, TwoServersOnOneDomainStreamEachSessionToItsOwnSubscribersOnly) {
+  test::ServerProcess second(domain_.domain(), "rds-test-2");
+  ASSERT_TRUE(client_->wait_for_server(second.id(), 20));
+  std::unique_ptr<client::RemoteSession> sessions[2];
+  std::unique_ptr<client::StateSubscription> subs[2];
+  const std::string servers[2] = {server_->id(), second.id()};
+  for (int k = 0; k < 2; ++k) {
+    auto [r, s] = client_->open(servers[k], model("puma560", DynamicsBackend::None));
+    ASSERT_TRUE(s) << r.text;
+    subs[k] = client_->subscribe(servers[k], s->id());
+    ASSERT_TRUE(subs[k]->wait_matched(10));
+    ASSERT_EQ(s->set_initial_position(test::puma_start()).status, RrsStatus::Ok);
+    sessions[k] = std::move(s);
+  }
+  ASSERT_EQ(sessions[0]->id(), sessions[1]->id());  // the same handle on both
+  const int steps[2] = {5, 3};
+  for (int k = 0; k < 2; ++k)
+    for (int n = 0; n < steps[k]; ++n) ASSERT_GE(static_cast<int>(sessions[k]->get_next_step().status), 0);
+  for (int k = 0; k < 2; ++k) {
+    uint64_t got = 0;
+    while (auto sample = subs[k]->next(1)) {
+      EXPECT_EQ(sample->session, sessions[k]->id());
+      EXPECT_EQ(sample->step, ++got) << servers[k];
+    }
+    EXPECT_EQ(got, static_cast<uint64_t>(steps[k])) << servers[k] << "'s subscriber";
+  }
+}
+
 TEST_F(ServerTest, MachineDataSentInlineOpensASessionOrNamesWhatIsWrong) {
   auto text = read_text_file(source("models/kr16.json"), 1 << 22, "model file");
   ASSERT_TRUE(text.ok());
@@ -133,7 +163,7 @@ void stream(test::ServerTest& t, client::Client& c, const std::string& server, d
   open.options.planner = ref.program.settings;
   auto [r, s] = c.open(server, open);
   ASSERT_TRUE(s) << r.text;
-  auto sub = c.subscribe(s->id());
+  auto sub = c.subscribe(s->server(), s->id());
   ASSERT_TRUE(sub->wait_matched(10));
   const auto t0 = std::chrono::steady_clock::now();
   const client::Reply started = s->start_stream(ref.program, RunSetup{}, pace);
