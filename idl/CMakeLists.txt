@@ -3,7 +3,7 @@
 # client library.
 idlc_generate(TARGET rds_wire_types FILES rds.idl NO_TYPE_INFO WARNINGS no-implicit-extensibility)
 
-add_library(rds_wire dds_raii.cpp endpoints.cpp wire_convert.cpp calls.cpp)
+add_library(rds_wire dds_raii.cpp endpoints.cpp wire_convert.cpp calls.cpp security.cpp)
 # (PRIVATE: the generated .c compiles into this library once, not into every user)
 target_link_libraries(rds_wire PUBLIC rds_session rds_jobs CycloneDDS::ddsc PRIVATE rds_wire_types)
 # The generated header is included as "idl/rds.h": its directory's parent on the include path.

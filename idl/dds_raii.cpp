@@ -42,12 +42,13 @@ Expected<Guid> guid_of(dds_entity_t entity) {
   return guid_of(g);
 }
 
-void FilteredReader::open(dds_entity_t participant, const dds_topic_descriptor_t* type,
+void FilteredReader::open(dds_entity_t subscriber, const dds_topic_descriptor_t* type,
                           const char* topic_name, dds_topic_filter_arg_fn filter, void* arg,
                           const dds_qos_t* qos) {
+  const dds_entity_t participant = dds_get_participant(subscriber);
   topic.reset(dds_create_topic(participant, type, topic_name, nullptr, nullptr));
   dds_set_topic_filter_and_arg(topic.get(), filter, arg);
-  reader.reset(dds_create_reader(participant, topic.get(), qos, nullptr));
+  reader.reset(dds_create_reader(subscriber, topic.get(), qos, nullptr));
   cond.reset(dds_create_readcondition(reader.get(), DDS_ANY_STATE));
   waitset.reset(dds_create_waitset(participant));
   dds_waitset_attach(waitset.get(), cond.get(), 0);

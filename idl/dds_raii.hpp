@@ -148,10 +148,10 @@ bool wait_matched(dds_entity_t reader, double timeout_s);
 
 // A reader whose samples are filtered where they arrive (on a topic entity of its own, so its cache holds
 // only what passes `filter(sample, arg)`; `arg` must outlive it), with a read condition on a waitset for
-// take_one. Declared in the order they must go.
+// take_one. Declared in the order they must go. `subscriber`: a subscriber, or a participant (its default).
 struct FilteredReader {
   Entity topic, reader, cond, waitset;
-  void open(dds_entity_t participant, const dds_topic_descriptor_t* type, const char* topic_name,
+  void open(dds_entity_t subscriber, const dds_topic_descriptor_t* type, const char* topic_name,
             dds_topic_filter_arg_fn filter, void* arg, const dds_qos_t* qos);
   template <class T, class F>
   bool take_one(double timeout_s, F&& f) {

@@ -3,6 +3,7 @@
 // both rds-server and the client library take them from, so their QoS always match.
 #include "idl/dds_raii.hpp"
 #include "idl/rds.h"
+#include "idl/security.hpp"
 
 #include <string>
 
@@ -27,8 +28,9 @@ inline constexpr int32_t kStateDepth = 64;
 inline constexpr uint32_t kMaxSampleBytes = rds_wire_JOB_SPEC_MAX + (64u << 10);
 // [bytes] INITIALIZE's model document (the server refuses a larger one by its reply).
 inline constexpr size_t kMaxModelJsonBytes = 1 << 20;
-// The Cyclone configuration of rds-server's domain: CYCLONEDDS_URI's (if set) with kMaxSampleBytes.
-std::string server_dds_config();
+// The Cyclone configuration of rds-server's domain: CYCLONEDDS_URI's (if set) with kMaxSampleBytes, and
+// with `security` its DDS Security.
+std::string server_dds_config(const std::optional<Security>& security);
 
 struct Topics {
   dds::Entity request, reply, state, announce, job;

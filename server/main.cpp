@@ -103,8 +103,11 @@ int main(int argc, char** argv) {
   auto* job_yield = app.add_option(
       "--job-yield-load", config.job_yield_load,
       "job workers start no condition while the sessions' workers are busier than this (default 0.5)");
+  auto* secure = app.add_option("--secure", config.secure,
+                                "DDS Security: the server identity's file (docs/security.md; scripts/make-pki.sh "
+                                "writes one); default: none");
   app.footer(
-      "DDS: CYCLONEDDS_URI configures Cyclone (interfaces, peers, security); e.g. loopback only:\n"
+      "DDS: CYCLONEDDS_URI configures Cyclone (interfaces, peers); e.g. loopback only:\n"
       "  CYCLONEDDS_URI='<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces></General>'");
   try {
     app.parse(argc, argv);
@@ -133,11 +136,17 @@ int main(int argc, char** argv) {
     if (job_workers->count()) config.job_workers = flags.job_workers;
     if (job_lease->count()) config.job_lease_s = flags.job_lease_s;
     if (job_yield->count()) config.job_yield_load = flags.job_yield_load;
+    if (secure->count()) config.secure = flags.secure;
   }
   if (const std::string bad = rds::server::check_config(config); !bad.empty()) {
     std::fprintf(stderr, "rds-server: %s\n", bad.c_str());
     return 2;
   }
+  if (!config.secure.empty())
+    if (auto security = rds::wire::read_security_file(config.secure); !security) {
+      std::fprintf(stderr, "rds-server: --secure: %s\n", security.error().c_str());
+      return 2;
+    }
   std::error_code ec;
   if (!std::filesystem::is_directory(config.models_dir, ec)) {
     std::fprintf(stderr, "rds-server: --models: %s is not a directory\n", config.models_dir.c_str());

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cstring>
 #include <filesystem>
 #include <thread>
 
@@ -40,31 +41,46 @@ Server::~Server() {
 std::string Server::open_dds() {
   // The domain with CYCLONEDDS_URI's configuration and the server's sample size limit; one that exists
   // already (another server in this process, a test's) is used as it is.
-  const dds_entity_t domain = dds_create_domain(config_.domain_id, wire::server_dds_config().c_str());
+  if (!config_.secure.empty()) {
+    auto security = wire::read_security_file(config_.secure);
+    if (!security) return "--secure: " + security.error();
+    security_ = std::move(security).value();
+  }
+  const dds_entity_t domain =
+      dds_create_domain(config_.domain_id, wire::server_dds_config(security_).c_str());
   if (domain < 0 && domain != DDS_RETCODE_PRECONDITION_NOT_MET)
     return dds::failure("creating the DDS domain", domain);
   if (domain > 0) domain_ = dds::Entity(domain);
   std::string bad = dds::make_into(dds_create_participant(config_.domain_id, nullptr, nullptr),
-                                   "creating the DDS participant", participant_);
+                                   security_ ? "creating the DDS participant with DDS Security (the Cyclone "
+                                               "log above says why it was refused)"
+                                             : "creating the DDS participant",
+                                   participant_);
   if (!bad.empty()) return bad;
   auto topics = wire::make_topics(participant_.get());
   if (!topics) return topics.error();
   topics_ = std::move(topics).value();
   const dds_entity_t p = participant_.get();
+  // With security the requests of every client, each in its own partition ("*" matches them all); the
+  // announcement stays in the default partition, where every authenticated participant finds it.
+  if (bad = dds::make_into(security_ ? wire::in_partition(p, "*", false) : dds_create_subscriber(p, nullptr, nullptr),
+                           "creating the request subscriber", request_subscriber_);
+      !bad.empty())
+    return bad;
   for (const auto& [h, what, into] :
-       {std::tuple{dds_create_reader(p, topics_.request.get(), wire::request_qos().get(), nullptr),
+       {std::tuple{dds_create_reader(request_subscriber_.get(), topics_.request.get(), wire::request_qos().get(),
+                                     nullptr),
                    "creating the request reader", &request_reader_},
-        std::tuple{dds_create_writer(p, topics_.reply.get(), wire::reply_qos().get(), nullptr),
-                   "creating the reply writer", &reply_writer_},
-        std::tuple{dds_create_writer(p, topics_.state.get(), wire::state_qos().get(), nullptr),
-                   "creating the state writer", &state_writer_},
         std::tuple{dds_create_writer(p, topics_.announce.get(), wire::announce_qos().get(), nullptr),
                    "creating the announcement writer", &announce_writer_},
-        std::tuple{dds_create_writer(p, topics_.job.get(), wire::job_qos().get(), nullptr),
-                   "creating the job writer", &job_writer_},
         std::tuple{dds_create_waitset(p), "creating the waitset", &waitset_},
         std::tuple{dds_create_guardcondition(p), "creating the stop guard", &stop_guard_}}) {
     if (bad = dds::make_into(h, what, *into); !bad.empty()) return bad;
+  }
+  if (!security_) {
+    auto o = outlet("");
+    if (!o) return o.error();
+    default_outlet_ = o.value();
   }
   // Every sample state: valid requests, and the invalid samples that say a client's writer has gone.
   if (bad = dds::make_into(dds_create_readcondition(request_reader_.get(), DDS_ANY_STATE),
@@ -74,7 +90,85 @@ std::string Server::open_dds() {
   for (const dds::Entity* e : {&request_cond_, &stop_guard_})
     if (const dds_return_t rc = dds_waitset_attach(waitset_.get(), e->get(), e->get()); rc < 0)
       return dds::failure("attaching to the waitset", rc);
+  // With security, a client's request writer matching wakes the dispatcher too (admit_writers).
+  if (security_) {
+    dds_set_status_mask(request_reader_.get(), DDS_SUBSCRIPTION_MATCHED_STATUS);
+    if (const dds_return_t rc = dds_waitset_attach(waitset_.get(), request_reader_.get(), 0); rc < 0)
+      return dds::failure("attaching to the waitset", rc);
+  }
   return {};
+}
+
+Expected<Outlet*> Server::outlet(const std::string& identity) {
+  std::lock_guard lock(outlets_mutex_);
+  if (auto it = outlets_.find(identity); it != outlets_.end()) return it->second.get();
+  auto o = std::make_unique<Outlet>();
+  const std::string of = identity.empty() ? "" : " of " + identity;
+  std::string bad = dds::make_into(wire::in_partition(participant_.get(), identity, true),
+                                   ("creating the publisher" + of).c_str(), o->publisher);
+  const dds_entity_t pub = o->publisher.get();
+  for (const auto& [h, what, into] :
+       {std::tuple{dds_create_writer(pub, topics_.reply.get(), wire::reply_qos().get(), nullptr), "the reply writer",
+                   &o->reply},
+        std::tuple{dds_create_writer(pub, topics_.state.get(), wire::state_qos().get(), nullptr), "the state writer",
+                   &o->state},
+        std::tuple{dds_create_writer(pub, topics_.job.get(), wire::job_qos().get(), nullptr), "the job writer",
+                   &o->job}})
+    if (bad.empty()) bad = dds::make_into(h, (std::string("creating ") + what + of).c_str(), *into);
+  if (!bad.empty()) return Error{bad};
+  return outlets_.emplace(identity, std::move(o)).first->second.get();
+}
+
+Outlet* Server::client_outlet(const dds::Guid& client) {
+  if (!security_) return default_outlet_;
+  std::lock_guard lock(matched_mutex_);
+  auto it = client_outlets_.find(client);
+  return it == client_outlets_.end() ? nullptr : it->second;
+}
+
+const Server::Sender* Server::sender_of(dds_instance_handle_t writer) {
+  if (auto it = senders_.find(writer); it != senders_.end()) return &it->second;
+  dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(request_reader_.get(), writer);
+  if (!e) return nullptr;  // gone already
+  Sender s{dds::guid_of(e->participant_key), {}, false};
+  if (security_) {  // the one partition its permissions let it write in: its identity
+    uint32_t n = 0;
+    char** names = nullptr;
+    if (dds_qget_partition(e->qos, &n, &names)) {
+      if (n == 1 && names[0][0] && !std::strpbrk(names[0], "*?[]")) s.identity = names[0];
+      for (uint32_t k = 0; k < n; ++k) dds_free(names[k]);
+      dds_free(names);
+    }
+    if (s.identity.empty()) {
+      s.refused = true;
+      spdlog::warn("participant {}: its request writer is not in exactly one partition (its identity): its "
+                   "requests are dropped",
+                   s.participant.hex());
+    }
+  }
+  dds_builtintopic_free_endpoint(e);
+  return &senders_.emplace(writer, std::move(s)).first->second;
+}
+
+bool Server::admit(const Sender& s) {
+  std::lock_guard lock(matched_mutex_);
+  if (client_outlets_.count(s.participant)) return true;
+  auto o = outlet(s.identity);
+  if (!o) {
+    spdlog::error("client {} ({}): {}", s.participant.hex(), s.identity, o.error());
+    return false;
+  }
+  client_outlets_[s.participant] = o.value();
+  return true;
+}
+
+void Server::admit_writers() {
+  uint32_t status = 0;
+  if (dds_take_status(request_reader_.get(), &status, DDS_SUBSCRIPTION_MATCHED_STATUS) < 0 || !status) return;
+  dds_instance_handle_t handles[1024];
+  const dds_return_t n = dds_get_matched_publications(request_reader_.get(), handles, 1024);
+  for (dds_return_t k = 0; k < std::min<dds_return_t>(n, 1024); ++k)
+    if (const Sender* s = sender_of(handles[k]); s && !s->refused) admit(*s);
 }
 
 void Server::stop() {
@@ -101,6 +195,7 @@ void Server::run() {
   while (!stopping_) {
     dds_attach_t triggered[2];
     dds_waitset_wait(waitset_.get(), triggered, 2, DDS_MSECS(100));
+    if (security_) admit_writers();
     take_requests();
     if (Clock::now() - last_periodic_ >= std::chrono::seconds(1)) periodic();
   }
@@ -130,10 +225,23 @@ void Server::dispatch(const rds_wire_Request& r, const dds_sample_info_t& info) 
     if (info.instance_state != DDS_ALIVE_INSTANCE_STATE) {
       reclaim(client, false);
       last_seen_.erase(client);
+      senders_.erase(info.publication_handle);
     }
     return;
   }
   if (config_.server_id != r.server_id) return;  // for another server on the domain
+  // A request in another client's name is dropped: the client id it carries must be its writer's participant
+  // (with security, one that authenticated), or a client could drive another's sessions by copying its id.
+  const Sender* from = sender_of(info.publication_handle);
+  if (!from || from->refused) return;
+  if (from->participant != client) {
+    if (!from->warned)
+      spdlog::warn("participant {} sent requests in the name of client {}: dropped", from->participant.hex(),
+                   client.hex());
+    from->warned = true;
+    return;
+  }
+  if (security_ && !admit(*from)) return;
   last_seen_[client] = Clock::now();
   // A request after its writer went away: it is back (a lease that lapsed and came back). Only this thread
   // changes left_, so it may look without the lock.
@@ -143,6 +251,7 @@ void Server::dispatch(const rds_wire_Request& r, const dds_sample_info_t& info) 
   }
   wire::Call call;
   const Problem bad = wire::decode(r, call);
+  if (security_) call.identity = from->identity;  // who asks is who authenticated, whatever the payload says
   if (stopping_ || bad) {
     wire::Reply reply = reply_to(call);
     reply.status = stopping_ ? RrsStatus::ShuttingDown : RrsStatus::BadRequest;
@@ -162,17 +271,17 @@ wire::Reply Server::reply_to(const wire::Call& call) const {
   return r;
 }
 
-bool Server::reader_matched(const dds::Guid& client) {
+bool Server::reader_matched(const dds::Guid& client, dds_entity_t reply_writer) {
   {
     std::lock_guard lock(matched_mutex_);
     if (matched_.count(client)) return true;
   }
   dds_instance_handle_t handles[256];
-  const dds_return_t n = dds_get_matched_subscriptions(reply_writer_.get(), handles, 256);
+  const dds_return_t n = dds_get_matched_subscriptions(reply_writer, handles, 256);
   bool found = false;
   std::lock_guard lock(matched_mutex_);
   for (dds_return_t k = 0; k < std::min<dds_return_t>(n, 256); ++k) {
-    dds_builtintopic_endpoint_t* e = dds_get_matched_subscription_data(reply_writer_.get(), handles[k]);
+    dds_builtintopic_endpoint_t* e = dds_get_matched_subscription_data(reply_writer, handles[k]);
     if (!e) continue;
     const dds::Guid g = dds::guid_of(e->participant_key);  // a client is its participant
     matched_.insert(g);
@@ -190,18 +299,21 @@ void Server::send(const wire::Reply& reply) {
     std::lock_guard lock(matched_mutex_);
     if (left_.count(reply.client)) return;  // gone, and its reader with it (its instance is unregistered)
   }
-  if (!reader_matched(reply.client)) {
+  Outlet* o = client_outlet(reply.client);
+  if (!o) return;  // (with security: a client that never sent a request through dispatch)
+  const dds_entity_t writer = o->reply.get();
+  if (!reader_matched(reply.client, writer)) {
     bool wait = false;
     {
       std::lock_guard lock(matched_mutex_);
       wait = unmatched_.insert(reply.client).second;
     }
-    for (int k = 0; wait && k < 20 && !reader_matched(reply.client); ++k)
+    for (int k = 0; wait && k < 20 && !reader_matched(reply.client, writer); ++k)
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   wire::EncodedReply e;
   wire::encode(reply, e);
-  if (const dds_return_t rc = dds_write(reply_writer_.get(), &e.sample); rc < 0)
+  if (const dds_return_t rc = dds_write(writer, &e.sample); rc < 0)
     spdlog::warn("reply {} to client {}: {}", reply.seq, reply.client.hex(), dds_strretcode(rc));
 }
 
@@ -211,7 +323,8 @@ void Server::publish(Hosted& h, const StepOutput& out, int32_t stream_status, do
   // Nobody subscribed (volatile: no late joiner would get the sample either): no sample. Serialising one
   // costs about as much as a kinematic-only step (docs/PERFORMANCE.md).
   dds_publication_matched_status_t matched;
-  if (dds_get_publication_matched_status(state_writer_.get(), &matched) == 0 && matched.current_count == 0)
+  const dds_entity_t writer = h.outlet->state.get();
+  if (dds_get_publication_matched_status(writer, &matched) == 0 && matched.current_count == 0)
     return;
   rds_wire_State s{};
   wire::copy_text(s.server_id, config_.server_id);
@@ -222,7 +335,7 @@ void Server::publish(Hosted& h, const StepOutput& out, int32_t stream_status, do
   s.stream_status = stream_status;
   s.cycle_time_s = cycle_time;
   wire::copy_text(s.stopped, stopped);
-  dds_write(state_writer_.get(), &s);
+  dds_write(writer, &s);
 }
 
 void Server::Worst::note(int64_t v) {

@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <unordered_map>
@@ -22,6 +23,7 @@
 namespace rds::server {
 
 struct Hosted;
+struct Outlet;
 
 class Server {
  public:
@@ -55,7 +57,7 @@ class Server {
   void periodic();
   void announce(bool withdraw = false);
   void send(const wire::Reply& reply);
-  bool reader_matched(const dds::Guid& client);
+  bool reader_matched(const dds::Guid& client, dds_entity_t reply_writer);
   wire::Reply reply_to(const wire::Call& call) const;
   Expected<RobotModelPtr> model_named(const std::string& name);
   std::vector<std::string> model_names() const;
@@ -63,15 +65,41 @@ class Server {
   std::string open_jobs();
   void job_call(const wire::Call& call, wire::Reply& reply);
   void publish_job(int64_t id);
+  Outlet* job_outlet(const std::string& owner);
   bool jobs_may_start() const;
 
+  // The writers of replies, state streams and job progress, in one partition. Without security there is one,
+  // in the default partition; with security one per client identity, in the partition its permissions grant
+  // it alone: no client reads another's replies, robot states or jobs (docs/security.md).
+  // The outlet of an identity ("": without security), made on first use; nullptr if DDS refused it.
+  Expected<Outlet*> outlet(const std::string& identity);
+  Outlet* default_outlet_ = nullptr;  // without security: the one outlet
+  Outlet* client_outlet(const dds::Guid& client);  // the outlet of the client's identity (its last request)
+  // Who wrote a request: its writer's participant and, with security, the partition it writes in (the
+  // authenticated identity). nullptr: a writer that has gone or that no identity may own.
+  struct Sender {
+    dds::Guid participant;
+    std::string identity;
+    bool refused = false;        // (with security) its writer is not in exactly one partition
+    mutable bool warned = false;  // its requests in another's name were logged once
+  };
+  const Sender* sender_of(dds_instance_handle_t writer);
+  // With security: the outlet of the sender's identity is its client's (made first if need be); false if DDS
+  // refused it. admit_writers: so for every client whose request writer has newly matched, before its first
+  // request, so that its reply reader matches the reply writer it will be answered by.
+  bool admit(const Sender& s);
+  void admit_writers();
+
   ServerConfig config_;
+  std::optional<wire::Security> security_;
   std::unique_ptr<WorkerPool> pool_;
   dds::Entity domain_;  // (first made, last deleted)
-  dds::Entity participant_, request_reader_, request_cond_, reply_writer_, state_writer_, announce_writer_,
-      waitset_, stop_guard_;
+  dds::Entity participant_, request_subscriber_, request_reader_, request_cond_, announce_writer_, waitset_,
+      stop_guard_;
   wire::Topics topics_;
-  dds::Entity job_writer_;
+  std::mutex outlets_mutex_;
+  std::map<std::string, std::unique_ptr<Outlet>> outlets_;  // by identity
+  std::map<dds_instance_handle_t, Sender> senders_;         // by request writer; dispatcher thread only
   std::unique_ptr<jobs::JobStore> store_;    // (before the runner: it outlives the workers)
   std::unique_ptr<jobs::JobRunner> runner_;  // none without --data or with --job-workers 0
   std::shared_ptr<Strand> jobs_strand_ = std::make_shared<Strand>();  // the job services, in order
@@ -87,6 +115,7 @@ class Server {
   std::mutex matched_mutex_;
   std::set<dds::Guid> matched_;    // clients whose reply reader the reply writer has matched
   std::set<dds::Guid> unmatched_;  // clients a reply has already waited for (the wait is once per client)
+  std::map<dds::Guid, Outlet*> client_outlets_;  // with security: each client's identity's outlet
   // Clients whose writer went away, since when (kept a minute; written on the dispatcher thread only, under
   // matched_mutex_; send() reads it from the workers).
   std::map<dds::Guid, Clock::time_point> left_;

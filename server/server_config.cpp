@@ -13,7 +13,7 @@ Expected<ServerConfig> read_config_file(const std::string& path, ServerConfig c)
     const JsonNode root(doc, "");
     root.only_keys({"domain_id", "server_id", "capacity", "threads", "models_dir", "pace", "reclaim_s",
                     "load_log_s", "log_level", "address_hints", "data_dir", "job_workers", "job_lease_s",
-                    "job_yield_load"});
+                    "job_yield_load", "secure"});
     if (auto v = root.find("domain_id")) c.domain_id = static_cast<int>(v->integer(0, 232));
     if (auto v = root.find("server_id")) c.server_id = v->string();
     if (auto v = root.find("capacity")) c.capacity = static_cast<int>(v->integer(1, 100000));
@@ -28,6 +28,7 @@ Expected<ServerConfig> read_config_file(const std::string& path, ServerConfig c)
     if (auto v = root.find("job_workers")) c.job_workers = static_cast<int>(v->integer(0, 256));
     if (auto v = root.find("job_lease_s")) c.job_lease_s = v->number();
     if (auto v = root.find("job_yield_load")) c.job_yield_load = v->number();
+    if (auto v = root.find("secure")) c.secure = v->string();
   } catch (const JsonError& e) {
     return Error{located_message(path, e)};
   }

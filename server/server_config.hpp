@@ -22,6 +22,7 @@ struct ServerConfig {
   int job_workers = 1;             // job worker threads, [0, 256] (0: the queue takes jobs, none run here)
   double job_lease_s = 30;         // a job's lease, renewed every third of it [s], [1, 3600]
   double job_yield_load = 0.5;     // job workers start no condition while the sessions' load is above, (0, 1]
+  std::string secure;              // DDS Security: the identity's file (idl/security.hpp); "": none
 };
 
 // A streaming pace: 0 (as fast as possible) or [kPaceMin, kPaceMax] × real time. (Below kPaceMin a step's

@@ -64,6 +64,7 @@ void Server::open_session(wire::Call call) {
     h->id = next_session_++;
     h->slot = take_slot();
     h->owner = call.client;
+    h->identity = call.identity;
     sessions_[h->id] = h;  // the slot is taken now; given back if the session cannot be opened
   }
   pool_->post(h->strand, [this, h, call = std::move(call)] {
@@ -81,6 +82,9 @@ void Server::open_session(wire::Call call) {
       send(r);
     };
     if (stopping_) return refuse(RrsStatus::ShuttingDown, "the server is shutting down");
+    auto o = security_ ? outlet(h->identity) : Expected<Outlet*>(default_outlet_);
+    if (!o) return refuse(RrsStatus::InternalError, "INITIALIZE: " + o.error());
+    h->outlet = o.value();
     try {
       Expected<RobotModelPtr> model = Error{""};
       if (!call.model_json.empty() && !call.model_name.empty())
@@ -140,7 +144,8 @@ void Server::list_sessions(const wire::Call& call) {
   {
     std::lock_guard lock(sessions_mutex_);
     for (const auto& [id, h] : sessions_)
-      reply.sessions.push_back(
+      if (!security_ || h->identity == call.identity)  // with security: the caller's own only
+        reply.sessions.push_back(
           {id, h->owner, h->robot, h->mode.load(), h->elapsed_s.load(), h->steps.load(), h->missed.load()});
   }
   std::sort(reply.sessions.begin(), reply.sessions.end(),
@@ -294,11 +299,11 @@ void Server::stream_step(const std::shared_ptr<Hosted>& h) {
 // session made a server that opens and closes sessions for days grow by that much per session (the soak
 // found it with heaptrack); with the slot as the key the keys are as many as sessions hosted at once.
 void Server::forget_state(const Hosted& h) {
-  if (h.state_seq > 0) {  // it wrote a state sample
+  if (h.state_seq > 0 && h.outlet) {  // it wrote a state sample
     rds_wire_State key{};
     wire::copy_text(key.server_id, config_.server_id);
     key.slot = h.slot;
-    dds_unregister_instance(state_writer_.get(), &key);
+    dds_unregister_instance(h.outlet->state.get(), &key);
   }
   std::lock_guard lock(sessions_mutex_);
   free_slots_.push_back(h.slot);
@@ -344,7 +349,9 @@ bool Server::reclaim(const dds::Guid& client, bool idle) {
   if (!idle) {  // its instance of the reply topic goes (the writer would keep one per client ever served)
     rds_wire_Reply key{};
     key.client_hi = client.hi, key.client_lo = client.lo;
-    dds_unregister_instance(reply_writer_.get(), &key);
+    if (Outlet* o = client_outlet(client)) dds_unregister_instance(o->reply.get(), &key);
+    std::lock_guard lock(matched_mutex_);
+    client_outlets_.erase(client);
   }
   for (const auto& h : owned) {
     close_session(h, why);

@@ -283,6 +283,7 @@ CLI::App* job_command(CLI::App* job, const char* name, const char* help, JobArgs
       ->check(CLI::Range(0, 232));
   sub->add_option("--discover", a.remote.wait_s, "how long to look for the server [s] (default 3)")
       ->check(CLI::Range(0.0, 600.0));
+  add_secure_option(sub, a.remote);
   sub->add_option("--identity", a.identity,
                   "who you are to the queue: your jobs belong to it (default $RDS_IDENTITY, else user@host)");
   if (with_id) sub->add_option("ID", a.job, "the job's id")->required();

@@ -6,6 +6,7 @@
 
 #include "client_cpp/cli/commands.hpp"
 #include "client_cpp/cli/remote.hpp"
+#include "idl/security.hpp"
 #include "sim/core/input_text.hpp"
 
 namespace rds::cli {
@@ -77,10 +78,22 @@ void add_remote_options(CLI::App* sub, RemoteArgs& a, bool with_server, const st
       ->check(CLI::Range(0, 232));
   sub->add_option("--wait", a.wait_s, "how long to look for servers [s] (default 3)")
       ->check(CLI::Range(0.0, 600.0));
+  add_secure_option(sub, a);
+}
+
+void add_secure_option(CLI::App* sub, RemoteArgs& a) {
+  sub->add_option("--secure", a.secure,
+                  "DDS Security: your identity's file (docs/security.md; default $RDS_SECURE, else none)");
 }
 
 std::unique_ptr<client::Client> connect_client(const RemoteArgs& a) {
-  auto c = client::Client::connect({domain_of(a), 10});
+  client::ClientOptions o{domain_of(a), 10, a.secure};
+  const char* env = std::getenv("RDS_SECURE");
+  if (o.secure.empty() && env) o.secure = env;
+  if (!o.secure.empty())  // a bad file is misuse (exit 2), not a failure of DDS
+    if (auto s = wire::read_security_file(o.secure); !s)
+      throw UsageError((a.secure.empty() ? "RDS_SECURE: " : "--secure: ") + s.error());
+  auto c = client::Client::connect(o);
   if (!c) throw std::runtime_error("DDS: " + c.error());
   return std::move(c).value();
 }

@@ -12,7 +12,10 @@ struct RemoteArgs {
   std::string server;  // a server id, or "auto" (the least loaded); "" where the command runs locally
   int domain = -1;     // -1: $RDS_DOMAIN, else 0
   double wait_s = 3;   // how long to look for servers
+  std::string secure;  // DDS Security: the identity's file ("": $RDS_SECURE, else none)
 };
+// --secure on a remote subcommand.
+void add_secure_option(CLI::App* sub, RemoteArgs& args);
 // --domain and --wait on a remote subcommand (and --server when `with_server`).
 void add_remote_options(CLI::App* sub, RemoteArgs& args, bool with_server, const std::string& server_help);
 

@@ -57,8 +57,9 @@ Reply failed(RrsStatus status, std::string text) {
 
 struct Client::Impl {
   ClientOptions options;
-  dds::Entity participant, reply_topic, request_writer, reply_reader, announce_reader, announce_cond, waitset,
-      stop_guard;
+  dds::Entity domain;  // with security (first made, last deleted)
+  dds::Entity participant, publisher, subscriber, reply_topic, request_writer, reply_reader, announce_reader,
+      announce_cond, waitset, stop_guard;
   wire::Topics topics;
   dds::Guid id;
   std::thread receiver;
@@ -81,9 +82,35 @@ struct Client::Impl {
 };
 
 std::string Client::Impl::open() {
+  std::optional<wire::Security> security;
+  if (!options.secure.empty()) {
+    auto s = wire::read_security_file(options.secure);
+    if (!s) return s.error();
+    security = std::move(s).value();
+    const dds_entity_t d = dds_create_domain(options.domain_id, wire::dds_config("", security).c_str());
+    if (d == DDS_RETCODE_PRECONDITION_NOT_MET)
+      return "DDS domain " + std::to_string(options.domain_id) +
+             " is open in this process already: with DDS Security a process has one identity per domain "
+             "(Cyclone 0.10)";
+    if (d < 0) return dds::failure("creating the DDS domain with DDS Security", d);
+    domain = dds::Entity(d);
+  }
   std::string bad = dds::make_into(dds_create_participant(options.domain_id, nullptr, nullptr),
-                                   "creating the DDS participant", participant);
+                                   security ? "creating the DDS participant with DDS Security (the Cyclone log "
+                                              "says why it was refused)"
+                                            : "creating the DDS participant",
+                                   participant);
   if (!bad.empty()) return bad;
+  // With security the RRS and job topics in this identity's partition, the one its permissions grant it.
+  const std::string partition = security ? security->identity : "";
+  if (bad = dds::make_into(wire::in_partition(participant.get(), partition, true), "creating the publisher",
+                           publisher);
+      !bad.empty())
+    return bad;
+  if (bad = dds::make_into(wire::in_partition(participant.get(), partition, false), "creating the subscriber",
+                           subscriber);
+      !bad.empty())
+    return bad;
   auto guid = dds::guid_of(participant.get());
   if (!guid) return guid.error();
   id = guid.value();
@@ -106,9 +133,10 @@ std::string Client::Impl::open() {
   dds_lset_data_available(replies_listener.get(),
                           [](dds_entity_t r, void* impl) { static_cast<Impl*>(impl)->take_replies(r); });
   for (const auto& [h, what, into] :
-       {std::tuple{dds_create_writer(p, topics.request.get(), wire::request_qos().get(), nullptr),
+       {std::tuple{dds_create_writer(publisher.get(), topics.request.get(), wire::request_qos().get(), nullptr),
                    "creating the request writer", &request_writer},
-        std::tuple{dds_create_reader(p, reply_topic.get(), wire::reply_qos().get(), replies_listener.get()),
+        std::tuple{dds_create_reader(subscriber.get(), reply_topic.get(), wire::reply_qos().get(),
+                                     replies_listener.get()),
                    "creating the reply reader", &reply_reader},
         std::tuple{dds_create_reader(p, topics.announce.get(), wire::announce_qos().get(), nullptr),
                    "creating the announcement reader", &announce_reader},
@@ -225,6 +253,9 @@ double Client::default_timeout() const {
 }
 dds_entity_t Client::participant() const {
   return impl_->participant.get();
+}
+dds_entity_t Client::subscriber() const {
+  return impl_->subscriber.get();
 }
 
 std::vector<ServerInfo> Client::servers() const {
@@ -357,7 +388,7 @@ std::unique_ptr<StateSubscription> Client::subscribe(const std::string& server, 
   std::unique_ptr<StateSubscription> s(new StateSubscription);
   s->impl_ = std::make_unique<StateSubscription::Impl>();
   s->impl_->key = {server, session};
-  s->impl_->r.open(impl_->participant.get(), &rds_wire_State_desc, wire::kStateTopic, own_state,
+  s->impl_->r.open(impl_->subscriber.get(), &rds_wire_State_desc, wire::kStateTopic, own_state,
                    &s->impl_->key, wire::state_qos().get());
   return s;
 }

@@ -32,6 +32,9 @@ struct ServerInfo {
 struct ClientOptions {
   int domain_id = 0;       // CYCLONEDDS_URI configures the rest
   double timeout_s = 5.0;  // a synchronous call's default timeout
+  // DDS Security: the identity's file (docs/security.md); "": none. Cyclone 0.10 holds one identity per DDS
+  // domain in a process: a second client of another identity on the same domain is refused.
+  std::string secure;
 };
 
 // One sample of a session's state stream.
@@ -78,7 +81,10 @@ class Client {
   std::unique_ptr<StateSubscription> subscribe(const std::string& server, uint64_t session);
   const dds::Guid& id() const;
   double default_timeout() const;
-  dds_entity_t participant() const;  // (for readers of other topics: the job queue's progress)
+  dds_entity_t participant() const;
+  // Where readers of the server's topics go (the job queue's progress): with security the subscriber in
+  // this client's partition, else the participant.
+  dds_entity_t subscriber() const;
 
  private:
   struct Impl;

@@ -126,7 +126,7 @@ std::unique_ptr<JobWatch> JobQueue::watch() {
   std::unique_ptr<JobWatch> w(new JobWatch);
   w->impl_ = std::make_unique<JobWatch::Impl>();
   w->impl_->server = server_;
-  w->impl_->r.open(client_.participant(), &rds_wire_JobStatus_desc, wire::kJobTopic, own_server,
+  w->impl_->r.open(client_.subscriber(), &rds_wire_JobStatus_desc, wire::kJobTopic, own_server,
                    &w->impl_->server, wire::job_qos().get());
   return w;
 }
