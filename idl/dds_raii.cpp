@@ -42,9 +42,8 @@ Expected<Guid> guid_of(dds_entity_t entity) {
   return guid_of(g);
 }
 
-void FilteredReader::open(dds_entity_t subscriber, const dds_topic_descriptor_t* type,
-                          const char* topic_name, dds_topic_filter_arg_fn filter, void* arg,
-                          const dds_qos_t* qos) {
+void FilteredReader::open(dds_entity_t subscriber, const dds_topic_descriptor_t* type, const char* topic_name,
+                          dds_topic_filter_arg_fn filter, void* arg, const dds_qos_t* qos) {
   const dds_entity_t participant = dds_get_participant(subscriber);
   topic.reset(dds_create_topic(participant, type, topic_name, nullptr, nullptr));
   dds_set_topic_filter_and_arg(topic.get(), filter, arg);

@@ -5,8 +5,9 @@
 namespace rds::wire {
 
 std::string server_dds_config(const std::optional<Security>& security) {
-  return dds_config("<Internal><MaxSampleSize>" + std::to_string(kMaxSampleBytes) + "B</MaxSampleSize></Internal>",
-                    security);
+  return dds_config(
+      "<Internal><MaxSampleSize>" + std::to_string(kMaxSampleBytes) + "B</MaxSampleSize></Internal>",
+      security);
 }
 
 Expected<Topics> make_topics(dds_entity_t participant) {

@@ -36,10 +36,17 @@ std::string xml_escaped(const std::string& s) {
   std::string out;
   for (const char ch : s) {
     switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      default: out += ch;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      default:
+        out += ch;
     }
   }
   return out;
@@ -56,7 +63,8 @@ Expected<Security> read_security_file(const std::string& path) {
     const JsonNode root(doc, "");
     root.only_keys({"format", "identity", "identity_ca", "certificate", "private_key", "permissions_ca",
                     "governance", "permissions"});
-    if (const JsonNode f = root.at("format"); f.string() != "rds-security/1") f.fail("must be \"rds-security/1\"");
+    if (const JsonNode f = root.at("format"); f.string() != "rds-security/1")
+      f.fail("must be \"rds-security/1\"");
     const JsonNode id = root.at("identity");
     s.identity = id.string();
     check_identity(id, s.identity);
@@ -90,8 +98,8 @@ std::string dds_config(const std::string& extra, const std::optional<Security>& 
 dds_entity_t in_partition(dds_entity_t participant, const std::string& partition, bool publisher) {
   dds_qos_t* q = dds_create_qos();
   dds_qset_partition1(q, partition.c_str());
-  const dds_entity_t e =
-      publisher ? dds_create_publisher(participant, q, nullptr) : dds_create_subscriber(participant, q, nullptr);
+  const dds_entity_t e = publisher ? dds_create_publisher(participant, q, nullptr)
+                                   : dds_create_subscriber(participant, q, nullptr);
   dds_delete_qos(q);
   return e;
 }

@@ -1,8 +1,8 @@
 #pragma once
 // DDS Security for rds-server and its clients (docs/security.md): an identity's files, read from a small JSON
-// file (`rds-server --secure FILE`, `rds --secure FILE`), and the Cyclone configuration that loads the builtin
-// plugins (authentication PKI-DH, access control with signed governance and permissions, AES-GCM crypto) with
-// them. scripts/make-pki.sh writes such files for a test PKI.
+// file (`rds-server --secure FILE`, `rds --secure FILE`), and the Cyclone configuration that loads the
+// builtin plugins (authentication PKI-DH, access control with signed governance and permissions, AES-GCM
+// crypto) with them. scripts/make-pki.sh writes such files for a test PKI.
 #include <optional>
 #include <string>
 

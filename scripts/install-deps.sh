@@ -22,6 +22,7 @@ packages=(
   chromium fonts-dejavu-core  # tests: the report rendered headless, its screenshot checked
   zlib1g-dev           # tests: reading that screenshot (PNG)
   clang-14 libclang-rt-14-dev  # scripts/fuzz.sh: libFuzzer with ASan + UBSan (tests/fuzz)
+  openssl              # scripts/make-pki.sh: the DDS Security PKI (the tests make one)
 )
 
 missing=()

@@ -11,10 +11,10 @@ if [ "${1:-}" = "--tsan" ]; then
   cmake -S . -B build/tsan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
     -DRDS_TSAN=ON -DRDS_BUILD_TESTS=ON >/dev/null
   cmake --build build/tsan -j "$jobs" --target rds-server rds rds_server_tests rds_server_parts_tests \
-    rds_server_jobs_tests rds_jobs_tests rds_test_client
+    rds_server_jobs_tests rds_jobs_tests rds_test_client rds_server_security_tests rds_secure_probe
   export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/tsan.supp"
   ctest --test-dir build/tsan -j "$jobs" --output-on-failure \
-    -R "^(ServerTest|FullServerTest|QuickReclaimTest|ServicesTest|LoadTest|HeavyLoadTest|ServerConfig|WorkerPool|JobServerTest|JobRunner|JobStore)\."
+    -R "^(ServerTest|FullServerTest|QuickReclaimTest|ServicesTest|LoadTest|HeavyLoadTest|ServerConfig|WorkerPool|JobServerTest|JobRunner|JobStore|SecureServerTest)\."
   exit
 fi
 cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \

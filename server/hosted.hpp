@@ -23,7 +23,7 @@ struct Hosted {
   uint64_t id = 0;
   uint32_t slot = 0;  // its instance of the state topic (Server::take_slot)
   dds::Guid owner;
-  std::string identity;     // the owner's authenticated identity (with security; "" without)
+  std::string identity;      // the owner's authenticated identity (with security; "" without)
   Outlet* outlet = nullptr;  // where its state samples go: its owner's (never null once open)
   std::shared_ptr<Strand> strand = std::make_shared<Strand>();
   std::string robot;  // written once when the session opens, under the server's sessions_mutex_

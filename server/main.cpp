@@ -103,9 +103,10 @@ int main(int argc, char** argv) {
   auto* job_yield = app.add_option(
       "--job-yield-load", config.job_yield_load,
       "job workers start no condition while the sessions' workers are busier than this (default 0.5)");
-  auto* secure = app.add_option("--secure", config.secure,
-                                "DDS Security: the server identity's file (docs/security.md; scripts/make-pki.sh "
-                                "writes one); default: none");
+  auto* secure =
+      app.add_option("--secure", config.secure,
+                     "DDS Security: the server identity's file (docs/security.md; scripts/make-pki.sh "
+                     "writes one); default: none");
   app.footer(
       "DDS: CYCLONEDDS_URI configures Cyclone (interfaces, peers); e.g. loopback only:\n"
       "  CYCLONEDDS_URI='<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces></General>'");

@@ -63,13 +63,14 @@ std::string Server::open_dds() {
   const dds_entity_t p = participant_.get();
   // With security the requests of every client, each in its own partition ("*" matches them all); the
   // announcement stays in the default partition, where every authenticated participant finds it.
-  if (bad = dds::make_into(security_ ? wire::in_partition(p, "*", false) : dds_create_subscriber(p, nullptr, nullptr),
-                           "creating the request subscriber", request_subscriber_);
+  if (bad = dds::make_into(
+          security_ ? wire::in_partition(p, "*", false) : dds_create_subscriber(p, nullptr, nullptr),
+          "creating the request subscriber", request_subscriber_);
       !bad.empty())
     return bad;
   for (const auto& [h, what, into] :
-       {std::tuple{dds_create_reader(request_subscriber_.get(), topics_.request.get(), wire::request_qos().get(),
-                                     nullptr),
+       {std::tuple{dds_create_reader(request_subscriber_.get(), topics_.request.get(),
+                                     wire::request_qos().get(), nullptr),
                    "creating the request reader", &request_reader_},
         std::tuple{dds_create_writer(p, topics_.announce.get(), wire::announce_qos().get(), nullptr),
                    "creating the announcement writer", &announce_writer_},
@@ -108,12 +109,12 @@ Expected<Outlet*> Server::outlet(const std::string& identity) {
                                    ("creating the publisher" + of).c_str(), o->publisher);
   const dds_entity_t pub = o->publisher.get();
   for (const auto& [h, what, into] :
-       {std::tuple{dds_create_writer(pub, topics_.reply.get(), wire::reply_qos().get(), nullptr), "the reply writer",
-                   &o->reply},
-        std::tuple{dds_create_writer(pub, topics_.state.get(), wire::state_qos().get(), nullptr), "the state writer",
-                   &o->state},
-        std::tuple{dds_create_writer(pub, topics_.job.get(), wire::job_qos().get(), nullptr), "the job writer",
-                   &o->job}})
+       {std::tuple{dds_create_writer(pub, topics_.reply.get(), wire::reply_qos().get(), nullptr),
+                   "the reply writer", &o->reply},
+        std::tuple{dds_create_writer(pub, topics_.state.get(), wire::state_qos().get(), nullptr),
+                   "the state writer", &o->state},
+        std::tuple{dds_create_writer(pub, topics_.job.get(), wire::job_qos().get(), nullptr),
+                   "the job writer", &o->job}})
     if (bad.empty()) bad = dds::make_into(h, (std::string("creating ") + what + of).c_str(), *into);
   if (!bad.empty()) return Error{bad};
   return outlets_.emplace(identity, std::move(o)).first->second.get();
@@ -141,9 +142,10 @@ const Server::Sender* Server::sender_of(dds_instance_handle_t writer) {
     }
     if (s.identity.empty()) {
       s.refused = true;
-      spdlog::warn("participant {}: its request writer is not in exactly one partition (its identity): its "
-                   "requests are dropped",
-                   s.participant.hex());
+      spdlog::warn(
+          "participant {}: its request writer is not in exactly one partition (its identity): its "
+          "requests are dropped",
+          s.participant.hex());
     }
   }
   dds_builtintopic_free_endpoint(e);
@@ -324,8 +326,7 @@ void Server::publish(Hosted& h, const StepOutput& out, int32_t stream_status, do
   // costs about as much as a kinematic-only step (docs/PERFORMANCE.md).
   dds_publication_matched_status_t matched;
   const dds_entity_t writer = h.outlet->state.get();
-  if (dds_get_publication_matched_status(writer, &matched) == 0 && matched.current_count == 0)
-    return;
+  if (dds_get_publication_matched_status(writer, &matched) == 0 && matched.current_count == 0) return;
   rds_wire_State s{};
   wire::copy_text(s.server_id, config_.server_id);
   s.slot = h.slot;

@@ -73,14 +73,14 @@ class Server {
   // it alone: no client reads another's replies, robot states or jobs (docs/security.md).
   // The outlet of an identity ("": without security), made on first use; nullptr if DDS refused it.
   Expected<Outlet*> outlet(const std::string& identity);
-  Outlet* default_outlet_ = nullptr;  // without security: the one outlet
+  Outlet* default_outlet_ = nullptr;               // without security: the one outlet
   Outlet* client_outlet(const dds::Guid& client);  // the outlet of the client's identity (its last request)
   // Who wrote a request: its writer's participant and, with security, the partition it writes in (the
   // authenticated identity). nullptr: a writer that has gone or that no identity may own.
   struct Sender {
     dds::Guid participant;
     std::string identity;
-    bool refused = false;        // (with security) its writer is not in exactly one partition
+    bool refused = false;         // (with security) its writer is not in exactly one partition
     mutable bool warned = false;  // its requests in another's name were logged once
   };
   const Sender* sender_of(dds_instance_handle_t writer);
@@ -100,8 +100,8 @@ class Server {
   std::mutex outlets_mutex_;
   std::map<std::string, std::unique_ptr<Outlet>> outlets_;  // by identity
   std::map<dds_instance_handle_t, Sender> senders_;         // by request writer; dispatcher thread only
-  std::unique_ptr<jobs::JobStore> store_;    // (before the runner: it outlives the workers)
-  std::unique_ptr<jobs::JobRunner> runner_;  // none without --data or with --job-workers 0
+  std::unique_ptr<jobs::JobStore> store_;                   // (before the runner: it outlives the workers)
+  std::unique_ptr<jobs::JobRunner> runner_;                 // none without --data or with --job-workers 0
   std::shared_ptr<Strand> jobs_strand_ = std::make_shared<Strand>();  // the job services, in order
   std::atomic<bool> stopping_{false};
   std::mutex sessions_mutex_;

@@ -146,7 +146,7 @@ void Server::list_sessions(const wire::Call& call) {
     for (const auto& [id, h] : sessions_)
       if (!security_ || h->identity == call.identity)  // with security: the caller's own only
         reply.sessions.push_back(
-          {id, h->owner, h->robot, h->mode.load(), h->elapsed_s.load(), h->steps.load(), h->missed.load()});
+            {id, h->owner, h->robot, h->mode.load(), h->elapsed_s.load(), h->steps.load(), h->missed.load()});
   }
   std::sort(reply.sessions.begin(), reply.sessions.end(),
             [](const wire::SessionInfo& a, const wire::SessionInfo& b) { return a.session < b.session; });

@@ -48,6 +48,12 @@ rds_test(rds_server_tests SOURCES server/server_session_test.cpp server/server_s
          LIBS rds_client nlohmann_json::nlohmann_json)
 target_compile_definitions(rds_server_tests PRIVATE RDS_TEST_CLIENT="$<TARGET_FILE:rds_test_client>")
 add_dependencies(rds_server_tests rds-server rds_test_client)
+add_executable(rds_secure_probe server/secure_probe_main.cpp)
+target_link_libraries(rds_secure_probe PRIVATE rds_client)
+rds_test(rds_server_security_tests SOURCES server/server_security_test.cpp LIBS rds_client)
+target_compile_definitions(rds_server_security_tests PRIVATE RDS_SECURE_PROBE="$<TARGET_FILE:rds_secure_probe>"
+                                                              RDS_CLI="$<TARGET_FILE:rds>")
+add_dependencies(rds_server_security_tests rds-server rds rds_secure_probe)
 rds_test(rds_server_parts_tests SOURCES server/server_parts_test.cpp LIBS rds_server_core)
 rds_test(rds_server_jobs_tests SOURCES server/server_jobs_test.cpp LIBS rds_client rds_jobs SQLite::SQLite3
          nlohmann_json::nlohmann_json)

@@ -95,11 +95,12 @@ std::string Client::Impl::open() {
     if (d < 0) return dds::failure("creating the DDS domain with DDS Security", d);
     domain = dds::Entity(d);
   }
-  std::string bad = dds::make_into(dds_create_participant(options.domain_id, nullptr, nullptr),
-                                   security ? "creating the DDS participant with DDS Security (the Cyclone log "
-                                              "says why it was refused)"
-                                            : "creating the DDS participant",
-                                   participant);
+  std::string bad =
+      dds::make_into(dds_create_participant(options.domain_id, nullptr, nullptr),
+                     security ? "creating the DDS participant with DDS Security (the Cyclone log "
+                                "says why it was refused)"
+                              : "creating the DDS participant",
+                     participant);
   if (!bad.empty()) return bad;
   // With security the RRS and job topics in this identity's partition, the one its permissions grant it.
   const std::string partition = security ? security->identity : "";
@@ -133,8 +134,9 @@ std::string Client::Impl::open() {
   dds_lset_data_available(replies_listener.get(),
                           [](dds_entity_t r, void* impl) { static_cast<Impl*>(impl)->take_replies(r); });
   for (const auto& [h, what, into] :
-       {std::tuple{dds_create_writer(publisher.get(), topics.request.get(), wire::request_qos().get(), nullptr),
-                   "creating the request writer", &request_writer},
+       {std::tuple{
+            dds_create_writer(publisher.get(), topics.request.get(), wire::request_qos().get(), nullptr),
+            "creating the request writer", &request_writer},
         std::tuple{dds_create_reader(subscriber.get(), reply_topic.get(), wire::reply_qos().get(),
                                      replies_listener.get()),
                    "creating the reply reader", &reply_reader},

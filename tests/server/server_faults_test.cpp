@@ -347,7 +347,33 @@ struct RawRequester {
     wire::encode(c, e);
     return dds_write(writer.get(), &e.sample);
   }
+  dds_return_t get_next_step_as(const std::string& server, const dds::Guid& client, uint64_t session) {
+    Call c;
+    c.client = client;
+    c.seq = 1;
+    c.server_id = server;
+    c.service = rds_wire_GET_NEXT_STEP;
+    c.session = session;
+    wire::EncodedCall e;
+    wire::encode(c, e);
+    return dds_write(writer.get(), &e.sample);
+  }
 };
+
+TEST_F(ServerTest, ARequestInAnotherClientsNameIsDropped) {
+  // The client id a request carries must be its writer's participant: copying another client's id does not
+  // drive its session (with DDS Security the participant is an authenticated one: server_security_test).
+  auto [r, s] = client_->open(server_->id(), model("puma560", DynamicsBackend::None));
+  ASSERT_TRUE(s);
+  ASSERT_EQ(s->set_initial_position(home()).status, RrsStatus::Ok);
+  RawRequester raw(domain_.domain());
+  for (int k = 0; k < 5; ++k) ASSERT_EQ(raw.get_next_step_as(server_->id(), client_->id(), s->id()), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const Reply list = client_->list_sessions(server_->id());
+  ASSERT_EQ(list.sessions.size(), 1u);
+  EXPECT_EQ(list.sessions[0].steps, 0u) << "a copied client id drove the session";
+  EXPECT_GE(static_cast<int>(s->get_next_step().status), 0);
+}
 
 TEST_F(ServerTest, ARequestFarLargerThanAnyValidOneIsDroppedUnreadAndTheServerGoesOn) {
   RawRequester raw(domain_.domain());
