@@ -83,8 +83,10 @@ void Server::job_call(const wire::Call& c, wire::Reply& r) {
   if (const std::string bad = check_identity(c.identity); !bad.empty())
     return refuse(RrsStatus::InvalidArgument, bad);
   auto store_failed = [&](const std::string& error) { refuse(RrsStatus::StoreFailed, error); };
-  // The job asked for, and whether the caller owns it.
+  // The job asked for, and whether the caller owns it (with security every job service is its owner's: no
+  // identity reads another's results).
   auto find = [&](bool must_own) -> std::optional<jobs::JobInfo> {
+    must_own |= security_.has_value();
     auto job = store_->get(c.job);
     if (!job) return store_failed(job.error()), std::nullopt;
     if (!*job)
@@ -113,7 +115,8 @@ void Server::job_call(const wire::Call& c, wire::Reply& r) {
       return;
     }
     case rds_wire_JOB_LIST: {
-      auto all = store_->list(c.all_owners ? "" : c.identity);
+      // (With security an identity sees its own jobs only, as its own sessions.)
+      auto all = store_->list(c.all_owners && !security_ ? "" : c.identity);
       if (!all) return store_failed(all.error());
       const size_t keep = std::min<size_t>(all->size(), 1000);  // the newest (the wire's bound)
       r.jobs.assign(all->end() - static_cast<std::ptrdiff_t>(keep), all->end());

@@ -227,7 +227,7 @@ void Server::dispatch(const rds_wire_Request& r, const dds_sample_info_t& info) 
     if (info.instance_state != DDS_ALIVE_INSTANCE_STATE) {
       reclaim(client, false);
       last_seen_.erase(client);
-      senders_.erase(info.publication_handle);
+      std::erase_if(senders_, [&](const auto& s) { return s.second.participant == client; });
     }
     return;
   }

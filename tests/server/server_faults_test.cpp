@@ -336,27 +336,24 @@ struct RawRequester {
          ++k)
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  dds_return_t initialize_with(const std::string& server, const std::string& model_json) {
-    Call c;
-    c.client = {0x5eed, 1};
-    c.seq = 1;
-    c.server_id = server;
-    c.service = rds_wire_INITIALIZE;
-    c.model_json = model_json;
-    wire::EncodedCall e;
-    wire::encode(c, e);
-    return dds_write(writer.get(), &e.sample);
-  }
-  dds_return_t get_next_step_as(const std::string& server, const dds::Guid& client, uint64_t session) {
+  // A call of `service` in the name of `client`, with `fill` setting its arguments.
+  template <class F>
+  dds_return_t write(const std::string& server, const dds::Guid& client, int32_t service, F&& fill) {
     Call c;
     c.client = client;
     c.seq = 1;
     c.server_id = server;
-    c.service = rds_wire_GET_NEXT_STEP;
-    c.session = session;
+    c.service = service;
+    fill(c);
     wire::EncodedCall e;
     wire::encode(c, e);
     return dds_write(writer.get(), &e.sample);
+  }
+  dds_return_t initialize_with(const std::string& server, const std::string& model_json) {
+    return write(server, {0x5eed, 1}, rds_wire_INITIALIZE, [&](Call& c) { c.model_json = model_json; });
+  }
+  dds_return_t get_next_step_as(const std::string& server, const dds::Guid& client, uint64_t session) {
+    return write(server, client, rds_wire_GET_NEXT_STEP, [&](Call& c) { c.session = session; });
   }
 };
 

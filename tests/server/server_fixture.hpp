@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -67,12 +68,17 @@ class DomainLock {
 };
 
 // fork + exec with everything built before the fork (this process has DDS threads: the child may only exec).
+// The child is killed when the thread that made it ends: a test that crashes (a sanitizer's abort) leaves no
+// server behind, which would hold CTest's output pipe open and keep it waiting.
 inline pid_t spawn(std::vector<std::string> args) {
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(127);  // (the parent was gone before the line above)
     execv(argv[0], argv.data());
     _exit(127);
   }

@@ -18,6 +18,7 @@
 #include <set>
 #include <sstream>
 
+#include "client_cpp/client/job_queue.hpp"
 #include "sim/model/load_model.hpp"
 #include "sim/rcs/program_json.hpp"
 #include "tests/server/server_fixture.hpp"
@@ -64,8 +65,9 @@ class SecureServerTest : public ::testing::Test {
  protected:
   void SetUp() override {
     ASSERT_LE(domain_.domain(), 230) << "Cyclone 0.10 secures domains 0..230 only";
-    server_ = std::make_unique<test::ServerProcess>(domain_.domain(), "rds-secure",
-                                                    std::vector<std::string>{"--secure", identity("server")});
+    std::vector<std::string> args{"--secure", identity("server")};
+    args.insert(args.end(), extra_args_.begin(), extra_args_.end());
+    server_ = std::make_unique<test::ServerProcess>(domain_.domain(), "rds-secure", args);
     auto c = client::Client::connect({domain_.domain(), 10, identity("client_a")});
     ASSERT_TRUE(c.ok()) << c.error();
     client_ = std::move(c).value();
@@ -83,10 +85,55 @@ class SecureServerTest : public ::testing::Test {
     EXPECT_TRUE(s) << r.text;
     return std::move(s);
   }
+  std::vector<std::string> extra_args_;
   test::DomainLock domain_;
   std::unique_ptr<test::ServerProcess> server_;
   std::unique_ptr<client::Client> client_;
 };
+
+// With a job queue.
+class SecureJobServerTest : public SecureServerTest {
+ protected:
+  void SetUp() override {
+    data_ = "/tmp/rds-secure-jobs-" + std::to_string(getpid());
+    std::filesystem::remove_all(data_);
+    std::filesystem::create_directories(data_);
+    extra_args_ = {"--data", data_};
+    SecureServerTest::SetUp();
+  }
+  void TearDown() override {
+    server_.reset();
+    std::filesystem::remove_all(data_);
+  }
+  std::string data_;
+};
+
+TEST_F(SecureJobServerTest, AJobBelongsToTheAuthenticatedIdentityAndNoOtherSeesIt) {
+  // The identity the request claims is not the one it authenticated as: the job is the authenticated one's.
+  client::JobQueue q(*client_, server_->id(), "client_b");
+  const std::string spec = R"({"format": "rds-iso9283/1", "model": "puma560", "rated": {"vel_cp": 0.3},
+      "tests": ["line"], "cube": {"centre_m": [0.655, 0, 0], "side_m": 0.357}, "conditions": {"speed_pct": [100],
+      "load_pct": [100], "planner": ["smooth"], "flyby": ["exact"], "dynamics": ["none"]},
+      "measurement": {"trace": "ipo"}})";
+  const client::Reply r = q.submit(spec, "line.json");
+  ASSERT_EQ(r.status, RrsStatus::Ok) << r.text;
+  const int64_t id = r.jobs.front().id;
+  EXPECT_EQ(r.jobs.front().owner, "client_a");
+  // client_b (its own process) sees no job, even asking for every owner's, and cannot read this one.
+  const std::string as_b = " --server " + server_->id() + " --domain " + std::to_string(domain_.domain()) +
+                           " --secure " + identity("client_b");
+  const auto [list_rc, list] = run(std::string(RDS_CLI) + " job list --all" + as_b + " 2>&1");
+  EXPECT_EQ(list_rc, 0) << list;
+  EXPECT_EQ(list.find("line.json"), std::string::npos) << list;
+  const auto [status_rc, status] =
+      run(std::string(RDS_CLI) + " job status " + std::to_string(id) + as_b + " 2>&1");
+  EXPECT_NE(status_rc, 0) << status;
+  // client_a lists it.
+  const client::Reply mine = q.list(true);
+  ASSERT_EQ(mine.status, RrsStatus::Ok) << mine.text;
+  ASSERT_EQ(mine.jobs.size(), 1u);
+  EXPECT_EQ(mine.jobs.front().id, id);
+}
 
 TEST_F(SecureServerTest, ASecureClientRunsTheProgramAsInProcessOnDemandAndStreamed) {
   // On demand, the way `rds simulate --server` runs it: the CLI's trace is the local run's, byte for byte.
@@ -214,13 +261,18 @@ class LoopbackCapture {
     while (!stop_) {
       const ssize_t n = recv(fd_, frame.data(), frame.size(), 0);
       if (n < static_cast<ssize_t>(sizeof(ether_header) + sizeof(iphdr) + sizeof(udphdr))) continue;
-      const auto* eth = reinterpret_cast<const ether_header*>(frame.data());
-      if (ntohs(eth->ether_type) != ETHERTYPE_IP) continue;
-      const auto* ip = reinterpret_cast<const iphdr*>(frame.data() + sizeof(ether_header));
-      if (ip->protocol != IPPROTO_UDP) continue;
-      const size_t udp_at = sizeof(ether_header) + 4 * ip->ihl;
-      const auto* udp = reinterpret_cast<const udphdr*>(frame.data() + udp_at);
-      const int src = ntohs(udp->source), dst = ntohs(udp->dest);
+      // (Copied out: the headers in a frame are not aligned for their structs.)
+      ether_header eth;
+      iphdr ip;
+      udphdr udp;
+      std::memcpy(&eth, frame.data(), sizeof eth);
+      if (ntohs(eth.ether_type) != ETHERTYPE_IP) continue;
+      std::memcpy(&ip, frame.data() + sizeof eth, sizeof ip);
+      if (ip.protocol != IPPROTO_UDP) continue;
+      const size_t udp_at = sizeof eth + 4 * ip.ihl;
+      if (static_cast<size_t>(n) < udp_at + sizeof udp) continue;
+      std::memcpy(&udp, frame.data() + udp_at, sizeof udp);
+      const int src = ntohs(udp.source), dst = ntohs(udp.dest);
       auto ours = [&](int port) { return port >= lo_port_ && port < lo_port_ + 250; };
       if (!ours(src) && !ours(dst)) continue;
       packets_++;
