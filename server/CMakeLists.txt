@@ -1,5 +1,5 @@
 # rds-server: the session host over DDS (docs/server.md).
-add_library(rds_server_core server.cpp session_host.cpp job_host.cpp dispatch.cpp worker_pool.cpp server_config.cpp)
+add_library(rds_server_core server.cpp senders.cpp session_host.cpp job_host.cpp dispatch.cpp worker_pool.cpp server_config.cpp)
 target_link_libraries(rds_server_core PUBLIC rds_wire rds_jobs rds_model spdlog::spdlog PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(rds-server main.cpp)

@@ -155,7 +155,8 @@ TEST_F(SecureServerTest, ASecureClientRunsTheProgramAsInProcessOnDemandAndStream
   auto s = open_puma();
   auto sub = client_->subscribe(server_->id(), s->id());
   ASSERT_TRUE(sub->wait_matched(10));
-  ASSERT_EQ(s->start_stream(program, RunSetup{}, 4).status, RrsStatus::Ok);  // (a reader that keeps up)
+  // At real time: the reader keeps up (a keep-last reader that falls 64 steps behind loses the oldest).
+  ASSERT_EQ(s->start_stream(program, RunSetup{}, 1).status, RrsStatus::Ok);
   uint64_t samples = 0;
   std::optional<client::StateSample> end;
   while (auto got = sub->next(10)) {
