@@ -4,9 +4,11 @@
 
 #include <atomic>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <thread>
 
+#include "idl/security.hpp"
 #include "server/server_config.hpp"
 #include "server/worker_pool.hpp"
 
@@ -166,6 +168,50 @@ TEST(ServerConfig, TheFileSetsWhatItNamesAndRefusesUnknownKeysAndBadValuesByPoin
   bad = {};
   bad.reclaim_s = HUGE_VAL;
   EXPECT_EQ(check_config(bad).rfind("--reclaim: ", 0), 0u);
+}
+
+// The identity file of --secure: paths resolved against its directory; an unknown key, a missing file or an
+// identity that could not be a partition of its own is refused by pointer.
+TEST(SecurityFile, ResolvesItsPathsAndRefusesUnknownKeysMissingFilesAndBadIdentitiesByPointer) {
+  for (const char* f : {"ca.pem", "id.pem", "id_key.pem", "pca.pem", "gov.p7s", "perm.p7s"}) write(f, "x");
+  auto with = [](const std::string& identity, const std::string& extra = "") {
+    return R"({"format": "rds-security/1", "identity": ")" + identity + R"(", "identity_ca": "ca.pem",
+      "certificate": "id.pem", "private_key": "id_key.pem", "permissions_ca": "pca.pem",
+      "governance": "gov.p7s", "permissions": "perm.p7s")" +
+           extra + "}";
+  };
+  const std::string good = write("good_security.json", with("cell_1.a"));
+  auto s = wire::read_security_file(good);
+  ASSERT_TRUE(s.ok()) << s.error();
+  EXPECT_EQ(s->identity, "cell_1.a");
+  EXPECT_TRUE(std::filesystem::path(s->certificate).is_absolute()) << s->certificate;
+  EXPECT_EQ(std::filesystem::path(s->certificate).parent_path(), std::filesystem::path(good).parent_path());
+  const std::string xml = wire::dds_config("", *s);
+  EXPECT_NE(xml.find("<IdentityCertificate>file:" + s->certificate + "</IdentityCertificate>"),
+            std::string::npos)
+      << xml;
+  struct Bad {
+    std::string text, want;
+  } const cases[] = {
+      {with("a", R"(, "crl": "x.pem")"), ": /crl: unknown field"},
+      {with("*"), ": /identity: letters, digits"},
+      {with(""), ": /identity: must be 1 to 64 bytes"},
+      {with("a b"), ": /identity: letters, digits"},
+      {R"({"format": "rds-security/2"})", ": /format: must be \"rds-security/1\""},
+  };
+  for (const Bad& b : cases) {
+    const std::string path = write("bad_security.json", b.text);
+    auto r = wire::read_security_file(path);
+    ASSERT_FALSE(r.ok()) << b.text;
+    EXPECT_EQ(r.error().rfind(path + b.want, 0), 0u) << r.error();
+  }
+  std::string missing = with("a");
+  missing.replace(missing.find("gov.p7s"), 7, "nope.p7s");
+  const std::string path = write("missing_security.json", missing);
+  auto m = wire::read_security_file(path);
+  ASSERT_FALSE(m.ok());
+  EXPECT_NE(m.error().find(": /governance: "), std::string::npos) << m.error();
+  EXPECT_NE(m.error().find("nope.p7s is not a readable file"), std::string::npos) << m.error();
 }
 
 }  // namespace
