@@ -42,11 +42,29 @@ Expected<Guid> guid_of(dds_entity_t entity) {
   return guid_of(g);
 }
 
+FilteredReader::~FilteredReader() {
+  waitset.reset();
+  cond.reset();
+  reader.reset();
+  topic.reset();
+  if (guard) {
+    std::lock_guard lock(guard->mutex);  // after the last filter call
+  }
+}
+
 void FilteredReader::open(dds_entity_t subscriber, const dds_topic_descriptor_t* type, const char* topic_name,
                           dds_topic_filter_arg_fn filter, void* arg, const dds_qos_t* qos) {
   const dds_entity_t participant = dds_get_participant(subscriber);
   topic.reset(dds_create_topic(participant, type, topic_name, nullptr, nullptr));
-  dds_set_topic_filter_and_arg(topic.get(), filter, arg);
+  guard.reset(new Guard{filter, arg, {}});
+  dds_set_topic_filter_and_arg(
+      topic.get(),
+      [](const void* sample, void* g) {
+        Guard& guarded = *static_cast<Guard*>(g);
+        std::lock_guard lock(guarded.mutex);
+        return guarded.filter(sample, guarded.arg);
+      },
+      guard.get());
   reader.reset(dds_create_reader(subscriber, topic.get(), qos, nullptr));
   cond.reset(dds_create_readcondition(reader.get(), DDS_ANY_STATE));
   waitset.reset(dds_create_waitset(participant));

@@ -5,6 +5,8 @@
 #include <dds/dds.h>
 
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <utility>
 
@@ -150,7 +152,21 @@ bool wait_matched(dds_entity_t reader, double timeout_s);
 // only what passes `filter(sample, arg)`; `arg` must outlive it), with a read condition on a waitset for
 // take_one. Declared in the order they must go. `subscriber`: a subscriber, or a participant (its default).
 struct FilteredReader {
+  // The filter runs on Cyclone's receive thread. Deleting the reader waits for a running one, but inside
+  // libddsc, where ThreadSanitizer cannot see it: the filter also holds this mutex, which the destructor
+  // takes once the reader is gone, so that what `arg` points to is freed after the last filter call in a
+  // way TSan sees too (it reported the race in the DDS Security tests).
+  struct Guard {
+    dds_topic_filter_arg_fn filter;
+    void* arg;
+    std::mutex mutex;
+  };
+  std::unique_ptr<Guard> guard;
   Entity topic, reader, cond, waitset;
+  FilteredReader() = default;
+  FilteredReader(const FilteredReader&) = delete;
+  FilteredReader& operator=(const FilteredReader&) = delete;
+  ~FilteredReader();
   void open(dds_entity_t subscriber, const dds_topic_descriptor_t* type, const char* topic_name,
             dds_topic_filter_arg_fn filter, void* arg, const dds_qos_t* qos);
   template <class T, class F>

@@ -14,7 +14,7 @@ if [ "${1:-}" = "--tsan" ]; then
     rds_server_jobs_tests rds_jobs_tests rds_test_client rds_server_security_tests rds_secure_probe
   export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/tsan.supp"
   ctest --test-dir build/tsan -j "$jobs" --output-on-failure \
-    -R "^(ServerTest|FullServerTest|QuickReclaimTest|ServicesTest|LoadTest|HeavyLoadTest|ServerConfig|WorkerPool|JobServerTest|JobRunner|JobStore|SecureServerTest)\."
+    -R "^(ServerTest|FullServerTest|QuickReclaimTest|ServicesTest|LoadTest|HeavyLoadTest|ServerConfig|WorkerPool|JobServerTest|JobRunner|JobStore|SecureServerTest|SecureJobServerTest)\."
   exit
 fi
 cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
