@@ -147,16 +147,24 @@ TEST_F(ServerTest, ADivergingSessionBesideFourPacedStreamsLeavesThemOnPaceAndFai
     EXPECT_EQ(seen[k].status, 1) << "stream " << k << ": " << seen[k].stopped;
     EXPECT_EQ(seen[k].last_step, seen[k].samples) << "stream " << k << ": samples lost";
   }
+  // On pace: at most 1 % of a stream's steps late. The diverging sessions, some 200–700 of them, would make a
+  // stream late at every one that held up a worker; a machine running other heavy tests beside this one (as
+  // CTest does, two at a time: the heavy load test's 64 threads) delays the whole server process now and
+  // then by some 50 ms, which under the sanitizers is most of a period (CI: 1 step of 364 late, in one
+  // stream of four, 54 ms).
   const Reply list = client_->list_sessions(server_->id());
+  uint64_t missed = 0;
   for (const auto& s : list.sessions) {
     if (s.owner == client_->id()) {
-      EXPECT_EQ(s.missed, 0u) << "session " << s.session << " missed its pace";
+      EXPECT_LE(s.missed, s.steps / 100) << "session " << s.session << " missed its pace";
+      missed += s.missed;
     }
   }
   std::printf(
       "%d on-demand runs and %d streams diverged (\"%s\"; \"%s\") beside 4 streams at pace %.3f (longest "
-      "step %.1f ms)\n",
-      diverged, streams_failed, last_failure.c_str(), stream_failure.c_str(), pace, 1e3 * longest_step_s);
+      "step %.1f ms), %llu of their steps late\n",
+      diverged, streams_failed, last_failure.c_str(), stream_failure.c_str(), pace, 1e3 * longest_step_s,
+      static_cast<unsigned long long>(missed));
 }
 
 int steps_of_others(client::Client& c, const std::string& server, int* sessions = nullptr) {
