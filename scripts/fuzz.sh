@@ -38,8 +38,9 @@ declare -A seeds=([model]="models" [program]="models/programs tests/fuzz/corpus/
                   [spec]="tests/fuzz/corpus/spec")
 # Seconds an input may take in this instrumented build before it is a hang. The build runs Eigen's small
 # dynamic matrices 20-125 times slower than Release (docs/reliability.md "Time limits"): the limits are about
-# 1 s of Release time for a spec's cube search, far less for the rest.
-declare -A timeout=([model]=2 [program]=5 [spec]=30 [wire]=30)
+# 1 s of Release time for a spec's cube search and a program's plan (a long slow LIN that plans in 0.22 s in
+# Release took 12 s here: 5 s stopped the program harness), far less for a model.
+declare -A timeout=([model]=2 [program]=30 [spec]=30 [wire]=30)
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export RDS_FUZZ_DOMAIN=${RDS_FUZZ_DOMAIN:-230}  # the wire harness's server (tests use 100..229)
