@@ -53,22 +53,13 @@ bool Server::jobs_may_start() const {
   return !stopping_ && load_ <= config_.job_yield_load;
 }
 
-// Without security every job's progress goes out in the default partition; with it, in its owner's (the
-// identity that submitted it, authenticated).
-Outlet* Server::job_outlet(const std::string& owner) {
-  if (!security_) return default_outlet_;
-  auto o = outlet(owner);
-  if (!o) spdlog::error("the job progress of {}: {}", owner, o.error());
-  return o ? o.value() : nullptr;
-}
-
 void Server::publish_job(int64_t id) {
   if (!store_) return;
   auto job = store_->get(id);
   if (!job || !*job) return;
   rds_wire_JobStatus w{};
   wire::to_wire(**job, config_.server_id, w);
-  if (Outlet* o = job_outlet((*job)->owner)) dds_write(o->job.get(), &w);
+  if (Outlet* o = outlet_of((*job)->owner)) dds_write(o->job.get(), &w);
 }
 
 void Server::job_call(const wire::Call& c, wire::Reply& r) {
@@ -150,7 +141,7 @@ void Server::job_call(const wire::Call& c, wire::Reply& r) {
       rds_wire_JobStatus w{};
       wire::to_wire(*job, config_.server_id, w);
       // Disposed and unregistered: the writer keeps no instance of a deleted job.
-      if (Outlet* o = job_outlet(job->owner)) dds_unregister_instance(o->job.get(), &w);
+      if (Outlet* o = outlet_of(job->owner)) dds_unregister_instance(o->job.get(), &w);
       spdlog::info("{} deleted by {}", job_text(c.job), c.identity);
       return;
     }

@@ -30,6 +30,13 @@ Expected<Outlet*> Server::outlet(const std::string& identity) {
   return outlets_.emplace(identity, std::move(o)).first->second.get();
 }
 
+Outlet* Server::outlet_of(const std::string& identity) {
+  if (!security_) return default_outlet_;
+  auto o = outlet(identity);
+  if (!o) spdlog::error("the DDS writers of {}: {}", identity, o.error());
+  return o ? o.value() : nullptr;
+}
+
 Outlet* Server::client_outlet(const dds::Guid& client) {
   if (!security_) return default_outlet_;
   std::lock_guard lock(matched_mutex_);

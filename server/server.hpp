@@ -65,7 +65,7 @@ class Server {
   std::string open_jobs();
   void job_call(const wire::Call& call, wire::Reply& reply);
   void publish_job(int64_t id);
-  Outlet* job_outlet(const std::string& owner);
+
   bool jobs_may_start() const;
 
   // The writers of replies, state streams and job progress, in one partition. Without security there is one,
@@ -73,7 +73,10 @@ class Server {
   // it alone: no client reads another's replies, robot states or jobs (docs/security.md).
   // The outlet of an identity ("": without security), made on first use; nullptr if DDS refused it.
   Expected<Outlet*> outlet(const std::string& identity);
-  Outlet* default_outlet_ = nullptr;               // without security: the one outlet
+  Outlet* default_outlet_ = nullptr;  // without security: the one outlet
+  // The outlet answers to `identity` go through: the default one without security, else the identity's
+  // (nullptr, logged, if DDS refused it). Sessions' state and jobs' progress by their owner.
+  Outlet* outlet_of(const std::string& identity);
   Outlet* client_outlet(const dds::Guid& client);  // the outlet of the client's identity (its last request)
   // Who wrote a request: its writer's participant and, with security, the partition it writes in (the
   // authenticated identity). nullptr: a writer that has gone or that no identity may own.

@@ -82,9 +82,10 @@ void Server::open_session(wire::Call call) {
       send(r);
     };
     if (stopping_) return refuse(RrsStatus::ShuttingDown, "the server is shutting down");
-    auto o = security_ ? outlet(h->identity) : Expected<Outlet*>(default_outlet_);
-    if (!o) return refuse(RrsStatus::InternalError, "INITIALIZE: " + o.error());
-    h->outlet = o.value();
+    h->outlet = outlet_of(h->identity);
+    if (!h->outlet)
+      return refuse(RrsStatus::InternalError, "INITIALIZE: the DDS writers for " + h->identity +
+                                                  " could not be made (the log says why)");
     try {
       Expected<RobotModelPtr> model = Error{""};
       if (!call.model_json.empty() && !call.model_name.empty())
