@@ -19,6 +19,8 @@ option(RDS_TSAN "Build with ThreadSanitizer (scripts/test.sh --tsan)" OFF)
 # libFuzzer harnesses (tests/fuzz, scripts/fuzz.sh): needs clang (Debian clang-14 + libclang-rt-14-dev); every
 # library is built with the fuzzer's coverage and ASan + UBSan, the harnesses link libFuzzer's main.
 option(RDS_FUZZ "Build the libFuzzer harnesses (clang only)" OFF)
+# rds-fastdds, the client on eProsima Fast DDS (client_cpp/fastdds), and its interop test against rds-server.
+option(RDS_FASTDDS "Build the Fast DDS client (needs libfastrtps-dev and fastddsgen)" ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -66,6 +68,9 @@ add_subdirectory(client_cpp)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS rds rds-server RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(RDS_FASTDDS)
+  install(TARGETS rds-fastdds RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 install(TARGETS rds_client_shared EXPORT rdsTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY sim/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rds/sim FILES_MATCHING PATTERN "*.hpp")
 install(DIRECTORY idl/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rds/idl FILES_MATCHING PATTERN "*.hpp")

@@ -159,9 +159,9 @@ void encode(const Call& c, EncodedCall& out) {
   auto& u = w.call._u;
   switch (args_of(c.service)) {
     case Args::Initialize:
-      copy_text(u.initialize.model_name, c.model_name);
-      u.initialize.model_json = const_cast<char*>(c.model_json.c_str());
-      to_wire(c.options, u.initialize.options);
+      copy_text(u.init.model_name, c.model_name);
+      u.init.model_json = const_cast<char*>(c.model_json.c_str());
+      to_wire(c.options, u.init.options);
       break;
     case Args::Joints:
       to_wire(c.joints, u.joints);
@@ -241,9 +241,9 @@ Problem decode(const rds_wire_Request& w, Call& c) {
   const auto& u = w.call._u;
   switch (args_of(c.service)) {
     case Args::Initialize:
-      c.model_name = u.initialize.model_name;
-      c.model_json = u.initialize.model_json ? u.initialize.model_json : "";
-      return from_wire(u.initialize.options, c.options);
+      c.model_name = u.init.model_name;
+      c.model_json = u.init.model_json ? u.init.model_json : "";
+      return from_wire(u.init.options, c.options);
     case Args::Joints:
       c.joints = from_wire(u.joints);
       return std::nullopt;
@@ -325,9 +325,9 @@ void encode(const Reply& r, EncodedReply& out) {
   auto& u = w.result._u;
   switch (r.service) {
     case rds_wire_INITIALIZE:
-      u.initialize.rrs_version = r.rrs_version;
-      u.initialize.axes = r.axes;
-      copy_text(u.initialize.robot, r.robot);
+      u.init.rrs_version = r.rrs_version;
+      u.init.axes = r.axes;
+      copy_text(u.init.robot, r.robot);
       break;
     case rds_wire_GET_NEXT_STEP:
       to_wire(r.step, u.step);
@@ -452,9 +452,9 @@ Reply decode(const rds_wire_Reply& w) {
   const auto& u = w.result._u;
   switch (r.service) {
     case rds_wire_INITIALIZE:
-      r.rrs_version = u.initialize.rrs_version;
-      r.axes = u.initialize.axes;
-      r.robot = u.initialize.robot;
+      r.rrs_version = u.init.rrs_version;
+      r.axes = u.init.axes;
+      r.robot = u.init.robot;
       break;
     case rds_wire_GET_NEXT_STEP:
       r.step = from_wire(u.step);

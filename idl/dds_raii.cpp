@@ -1,4 +1,5 @@
 #include "idl/dds_raii.hpp"
+#include "idl/wire_contract.hpp"
 
 #include <cstdio>
 #include <cstring>
@@ -28,12 +29,8 @@ std::string Guid::hex() const {
 }
 
 Guid guid_of(const dds_guid_t& g) {
-  Guid id;
-  for (int k = 0; k < 8; ++k) {
-    id.hi = id.hi << 8 | g.v[k];
-    id.lo = id.lo << 8 | g.v[8 + k];
-  }
-  return id;
+  const wire::ClientId id = wire::client_id(g.v);
+  return {id.hi, id.lo};
 }
 
 Expected<Guid> guid_of(dds_entity_t entity) {

@@ -4,30 +4,18 @@
 #include "idl/dds_raii.hpp"
 #include "idl/rds.h"
 #include "idl/security.hpp"
+#include "idl/wire_contract.hpp"
 
 #include <string>
 
 namespace rds::wire {
 
-inline constexpr const char* kRequestTopic = "rds_request";
-inline constexpr const char* kReplyTopic = "rds_reply";
-inline constexpr const char* kStateTopic = "rds_state";
-inline constexpr const char* kAnnounceTopic = "rds_announce";
-inline constexpr const char* kJobTopic = "rds_job";
-
-// How long a writer counts as alive without a sign of life: a client or server that dies (SIGKILL) is noticed
-// this long after its last heartbeat.
-inline constexpr dds_duration_t kLivelinessLease = DDS_MSECS(1500);
-// Requests or replies one client may have in flight per direction (its window).
-inline constexpr int32_t kCallWindow = 256;
-// The state stream keeps this many steps per session for a slow reader (a gap in State.step shows a loss).
-inline constexpr int32_t kStateDepth = 64;
+// (the vendor-neutral figures: wire_contract.hpp)
+inline constexpr dds_duration_t kLivelinessLease = kLivelinessLeaseNs;
 // [bytes] The largest sample rds-server takes: a spec of JOB_SPEC_MAX and 64 KiB for the rest of its request
 // (every other valid request, and every reply, is smaller). Cyclone drops a larger one at its first fragment,
 // before anything is allocated for it, and tells the writer it is gone (docs/reliability.md "Faults").
 inline constexpr uint32_t kMaxSampleBytes = rds_wire_JOB_SPEC_MAX + (64u << 10);
-// [bytes] INITIALIZE's model document (the server refuses a larger one by its reply).
-inline constexpr size_t kMaxModelJsonBytes = 1 << 20;
 // The Cyclone configuration of rds-server's domain: CYCLONEDDS_URI's (if set) with kMaxSampleBytes, and
 // with `security` its DDS Security.
 std::string server_dds_config(const std::optional<Security>& security);

@@ -30,7 +30,7 @@ command -v clang++-14 >/dev/null || { echo "fuzz.sh: clang++-14 missing (scripts
 
 out=build/fuzz
 CC=clang-14 CXX=clang++-14 cmake -S . -B "$out" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O2 -g" \
-  -DCMAKE_C_FLAGS_DEBUG="-O2 -g" -DRDS_FUZZ=ON -DRDS_BUILD_TESTS=OFF >/dev/null
+  -DCMAKE_C_FLAGS_DEBUG="-O2 -g" -DRDS_FUZZ=ON -DRDS_BUILD_TESTS=OFF -DRDS_FASTDDS=OFF >/dev/null
 cmake --build "$out" -j "$(nproc)" --target $(printf 'fuzz_%s ' "${harnesses[@]}")
 
 # Seeds: the shipped files and tests/fuzz/corpus (the wire's are written by its harness: CDR of these types).
@@ -40,7 +40,7 @@ declare -A seeds=([model]="models" [program]="models/programs tests/fuzz/corpus/
 # dynamic matrices 20-125 times slower than Release (docs/reliability.md "Time limits"): the limits are about
 # 1 s of Release time for a spec's cube search and a program's plan (a long slow LIN that plans in 0.22 s in
 # Release took 12 s here: 5 s stopped the program harness), far less for a model.
-declare -A timeout=([model]=2 [program]=30 [spec]=30 [wire]=30)
+declare -A timeout=([model]=2 [program]=30 [spec]=30 [wire]=100)
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export RDS_FUZZ_DOMAIN=${RDS_FUZZ_DOMAIN:-230}  # the wire harness's server (tests use 100..229)

@@ -23,6 +23,7 @@ packages=(
   zlib1g-dev           # tests: reading that screenshot (PNG)
   clang-14 libclang-rt-14-dev  # scripts/fuzz.sh: libFuzzer with ASan + UBSan (tests/fuzz)
   openssl              # scripts/make-pki.sh: the DDS Security PKI (the tests make one)
+  libfastrtps-dev fastddsgen  # rds-fastdds: the client on eProsima Fast DDS 2.9 (types by fastddsgen, Java)
 )
 
 missing=()

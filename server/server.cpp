@@ -258,7 +258,7 @@ void Server::publish(Hosted& h, const StepOutput& out, int32_t stream_status, do
   s.slot = h.slot;
   s.session = h.id;
   s.step = h.state_seq;
-  wire::to_wire(out, s.out);
+  wire::to_wire(out, s.output);
   s.stream_status = stream_status;
   s.cycle_time_s = cycle_time;
   wire::copy_text(s.stopped, stopped);

@@ -189,7 +189,9 @@ void Server::run_call(const std::shared_ptr<Hosted>& h, const wire::Call& call) 
       }
     } else {
       execute(*h->session, call, reply);
-      if (call.service == rds_wire_GET_NEXT_STEP && static_cast<int>(reply.status) >= 0) {
+      // A step made: not "need more data", which makes none (its output repeats the last step's).
+      const bool stepped = reply.status == RrsStatus::Ok || reply.status == RrsStatus::FinalStep;
+      if (call.service == rds_wire_GET_NEXT_STEP && stepped) {
         h->steps++;
         h->elapsed_s = reply.step.elapsed_s;
         publish(*h, reply.step);

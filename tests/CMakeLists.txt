@@ -58,6 +58,11 @@ rds_test(rds_server_parts_tests SOURCES server/server_parts_test.cpp LIBS rds_se
 rds_test(rds_server_jobs_tests SOURCES server/server_jobs_test.cpp LIBS rds_client rds_jobs SQLite::SQLite3
          nlohmann_json::nlohmann_json)
 add_dependencies(rds_server_jobs_tests rds-server)
+if(RDS_FASTDDS)
+  rds_test(rds_server_fastdds_tests SOURCES server/server_fastdds_test.cpp LIBS rds_client nlohmann_json::nlohmann_json)
+  target_compile_definitions(rds_server_fastdds_tests PRIVATE RDS_FASTDDS="$<TARGET_FILE:rds-fastdds>")
+  add_dependencies(rds_server_fastdds_tests rds-server rds rds-fastdds)
+endif()
 
 # The install tree: find_package(rds) from a fresh prefix builds and runs client_cpp/examples/olp_loop.
 if(RDS_SANITIZE)

@@ -370,9 +370,11 @@ TEST(Cli, SimulateAProgram) {
     std::remove((stem + planner).c_str());
   }
   EXPECT_EQ(jb["planner"], nlohmann::json({"smooth", "ramp"}));
-  for (auto it = jb.begin(); it != jb.end(); ++it)  // every summary field as [smooth, ramp]
-    if (it.key() != "comparison_plot")
+  for (auto it = jb.begin(); it != jb.end(); ++it) {  // every summary field as [smooth, ramp]
+    if (it.key() != "comparison_plot") {
       EXPECT_TRUE(it->is_array() && it->size() == 2) << it.key() << ": " << *it;
+    }
+  }
   EXPECT_EQ(jb["cycle_time_s"][0], j["cycle_time_s"]);  // the smooth column is the program's own run
   EXPECT_LT(jb["cycle_time_s"][1].get<double>(), jb["cycle_time_s"][0].get<double>());
   EXPECT_EQ(slurp(stem + "_smooth.csv"), slurp(stem + "_a.csv"));

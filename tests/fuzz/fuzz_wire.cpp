@@ -32,7 +32,10 @@
 namespace rds::fuzz {
 namespace {
 
-constexpr double kReplyTimeoutS = 20;  // [s] in the fuzz build (~100× slower than Release): ~0.2 s of Release
+// [s] in the fuzz build, about 100× slower than Release: ~0.9 s of Release, under the 1 s the issue counts as
+// a hang. (A LIN slowed down 100-fold near the wrist singularity plans in 0.18 s in Release, within its
+// motion's budget, and took over 17 s here: the 20 s this was before stopped the harness on it.)
+constexpr double kReplyTimeoutS = 90;
 constexpr const char* kServerId = "fuzz";
 
 // The server and this client's endpoints, made once per process.
@@ -130,7 +133,9 @@ wire::Reply Harness::call(rds_wire_Request& sample) {
     dds::take_one<rds_wire_Reply>(cond.get(), waitset.get(), 0.5, [&](const rds_wire_Reply& r) {
       if (r.seq == seq) got = true, reply = wire::decode(r);
     });
-  if (!got) finding(std::string("no reply to ") + wire::service_name(sample.call._d) + " in 20 s");
+  if (!got)
+    finding(std::string("no reply to ") + wire::service_name(sample.call._d) + " in " +
+            std::to_string(static_cast<int>(kReplyTimeoutS)) + " s");
   note(std::string(wire::service_name(sample.call._d)) + " answered in " +
        std::to_string(
            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()) +

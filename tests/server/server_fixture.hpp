@@ -153,7 +153,7 @@ class ServerTest : public ::testing::Test {
   }
   virtual std::vector<std::string> server_args() const { return {}; }
   std::unique_ptr<client::Client> connect(double timeout_s = 10) {
-    auto c = client::Client::connect({domain_.domain(), timeout_s});
+    auto c = client::Client::connect({domain_.domain(), timeout_s, {}});
     EXPECT_TRUE(c.ok()) << c.error();
     if (!c.ok()) return nullptr;
     EXPECT_TRUE(c.value()->wait_for_server(server_->id(), 20)) << "server not discovered";

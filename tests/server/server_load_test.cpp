@@ -48,7 +48,7 @@ TEST_F(LoadTest, SixteenClientsWithFourSessionsEachAllGetTheirOwnRun) {
   std::vector<std::thread> threads;
   for (int c = 0; c < kClients; ++c) {
     threads.emplace_back([&, c] {
-      auto client = client::Client::connect({domain_.domain(), 30});
+      auto client = client::Client::connect({domain_.domain(), 30, {}});
       if (!client.ok() || !client.value()->wait_for_server(server_->id(), 30)) {
         failures[c] = "no connection";
         return;

@@ -181,10 +181,10 @@ TEST_F(SecureServerTest, NoCertificateAnotherCaOrNoRrsPermissionGetsNoServerAndN
   ASSERT_TRUE(mine->wait_matched(10));
   ASSERT_EQ(s->start_stream(program, RunSetup{}, 1).status, RrsStatus::Ok);
   std::vector<std::future<std::pair<int, std::string>>> probes;
-  for (const std::string& who : {"-", "intruder", "norrs"}) {
-    probes.push_back(std::async(std::launch::async, [=] { return run(probe(who, "state 3")); }));
-    probes.push_back(
-        std::async(std::launch::async, [=] { return run(probe(who, "discover " + server_->id() + " 3")); }));
+  for (const char* who : {"-", "intruder", "norrs"}) {
+    probes.push_back(std::async(std::launch::async, [=, this] { return run(probe(who, "state 3")); }));
+    probes.push_back(std::async(std::launch::async,
+                                [=, this] { return run(probe(who, "discover " + server_->id() + " 3")); }));
   }
   uint64_t seen = 0;
   while (auto got = mine->next(10)) {

@@ -15,7 +15,7 @@
 int main(int argc, char** argv) {
   if (argc != 4 && argc != 5) return 2;
   const bool busy = argc == 5 && std::strcmp(argv[4], "busy") == 0;
-  auto c = rds::client::Client::connect({std::atoi(argv[1]), 10});
+  auto c = rds::client::Client::connect({std::atoi(argv[1]), 10, {}});
   if (!c.ok() || !c.value()->wait_for_server(argv[2], 20)) return 1;
   std::vector<std::unique_ptr<rds::client::RemoteSession>> open;
   for (int k = 0; k < std::atoi(argv[3]); ++k) {

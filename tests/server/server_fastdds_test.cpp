@@ -1,0 +1,114 @@
+// A second DDS vendor on the wire: rds-fastdds (client_cpp/fastdds), built on eProsima Fast DDS from the same
+// idl/rds.idl, against a real rds-server on Cyclone DDS. It discovers the server, opens a session with the
+// model document sent inline (large enough to be fragmented), runs a program by GET_NEXT_STEP or streamed
+// by the server, and reads the session's state stream; each trace must be the in-process run's, byte for
+// byte (`rds simulate` without a server).
+#include <filesystem>
+#include <fstream>
+
+#include "tests/cli/cli_run.hpp"
+#include "tests/server/server_fixture.hpp"
+
+namespace rds {
+namespace {
+
+std::string source(const std::string& rel) {
+  return std::string(RDS_SOURCE_DIR) + "/" + rel;
+}
+
+class FastDdsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = ::testing::TempDir() + "/rds-fastdds-" + std::to_string(getpid());
+    std::filesystem::create_directories(dir_);
+    server_ = std::make_unique<test::ServerProcess>(domain_.domain(), "rds-fastdds-test");
+  }
+  void TearDown() override {
+    server_.reset();
+    std::filesystem::remove_all(dir_);
+  }
+  CliRun fastdds(const std::string& args) const {
+    return run_program(RDS_FASTDDS, args + " --domain " + std::to_string(domain_.domain()));
+  }
+  // The in-process trace of the program: `rds simulate` with no server.
+  std::string local_trace(const std::string& program) const {
+    const std::string csv = dir_ + "/local.csv";
+    const CliRun r =
+        run_program(RDS_CLI, "simulate --model models/puma560.json --program " + program + " --out " + csv);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return slurp(csv);
+  }
+  // The Puma 560's model document padded to over 64 KiB with trailing blanks (still the same JSON): the
+  // INITIALIZE request that carries it is sent in fragments.
+  std::string padded_model() const {
+    const std::string path = dir_ + "/puma560_padded.json";
+    std::ofstream(path) << slurp(source("models/puma560.json")) << std::string(96 << 10, ' ') << "\n";
+    return path;
+  }
+  test::DomainLock domain_;
+  std::unique_ptr<test::ServerProcess> server_;
+  std::string dir_;
+};
+
+TEST_F(FastDdsTest, TheServerIsDiscoveredByItsAnnouncement) {
+  const CliRun r = fastdds("servers --wait 3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json servers = r.json();
+  ASSERT_EQ(servers.size(), 1u) << r.out;
+  EXPECT_EQ(servers[0]["id"], server_->id());
+  EXPECT_EQ(servers[0]["pid"], server_->pid());
+  EXPECT_EQ(servers[0]["sessions"], 0);
+  EXPECT_GT(servers[0]["capacity"].get<int>(), 0);
+  const auto models = servers[0]["models"].get<std::vector<std::string>>();
+  EXPECT_NE(std::find(models.begin(), models.end(), "puma560"), models.end()) << r.out;
+}
+
+TEST_F(FastDdsTest, AProgramRunOnDemandHasTheInProcessTraceAndEveryStepOnTheStateStream) {
+  const std::string program = "models/programs/puma_corner.json";
+  const CliRun r =
+      fastdds("simulate --server " + server_->id() + " --model " + padded_model() + " --program " + program +
+              " --out " + dir_ + "/replies.csv --state-out " + dir_ + "/state.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const nlohmann::json j = r.json();
+  EXPECT_EQ(j["ok"], true);
+  EXPECT_EQ(j["terminated"], true);
+  EXPECT_EQ(j["mode"], "on demand");
+  const std::string local = local_trace(program);
+  const size_t rows = static_cast<size_t>(std::count(local.begin(), local.end(), '\n')) - 1;  // (the header)
+  EXPECT_EQ(j["steps"], rows);
+  EXPECT_EQ(j["state_samples"], rows);
+  EXPECT_EQ(j["state_missing"], 0);
+  EXPECT_GT(rows, 300u);
+  EXPECT_EQ(slurp(dir_ + "/replies.csv"), local)
+      << "the trace from the replies differs from the in-process run";
+  EXPECT_EQ(slurp(dir_ + "/state.csv"), local) << "the state stream differs from the in-process run";
+}
+
+TEST_F(FastDdsTest, AProgramStreamedByTheServerReachesTheFastDdsReaderWhole) {
+  // At 4× real time (about 1 s): a keep-last reader that falls 64 steps behind would lose the oldest.
+  const std::string program = "models/programs/puma_corner.json";
+  const CliRun r =
+      fastdds("simulate --stream --pace 4 --server " + server_->id() +
+              " --model models/puma560.json --program " + program + " --state-out " + dir_ + "/state.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const nlohmann::json j = r.json();
+  EXPECT_EQ(j["mode"], "streamed");
+  EXPECT_EQ(j["state_missing"], 0);
+  const std::string local = local_trace(program);
+  EXPECT_EQ(slurp(dir_ + "/state.csv"), local) << "the streamed steps differ from the in-process run";
+  const CliRun here = run_program(RDS_CLI, "simulate --model models/puma560.json --program " + program);
+  ASSERT_EQ(here.exit_code, 0) << here.err;
+  EXPECT_EQ(j["cycle_time_s"], here.json()["cycle_time_s"]);
+}
+
+TEST_F(FastDdsTest, AServerNotThereIsNamedWithTheServersThatAre) {
+  const CliRun r = fastdds(
+      "simulate --server nosuch --wait 2 --model models/puma560.json --program "
+      "models/programs/puma_corner.json");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("no server nosuch discovered"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(server_->id()), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace rds
