@@ -54,7 +54,7 @@ Sample sample_of(pid_t pid, double t, long cycles) {
 // One client's loop until `until`: the number of streams run, or a failure.
 std::string run_client(int k, double until_s, Clock::time_point t0, std::atomic<long>& cycles,
                        std::atomic<long>& lost) {
-  auto c = client::Client::connect({rig.domain, 30});
+  auto c = client::Client::connect({rig.domain, 30, {}});
   if (!c.ok() || !c.value()->wait_for_server(kServerId, 30))
     return "client " + std::to_string(k) + ": no server";
   client::Client::Open o;

@@ -3,8 +3,12 @@
 # client library.
 idlc_generate(TARGET rds_wire_types FILES rds.idl NO_TYPE_INFO WARNINGS no-implicit-extensibility)
 
+# An identity's DDS Security files (security_file.hpp): no DDS in it, for Cyclone's side and Fast DDS's.
+add_library(rds_security_file security_file.cpp)
+target_link_libraries(rds_security_file PUBLIC rds_model PRIVATE nlohmann_json::nlohmann_json)
+
 add_library(rds_wire dds_raii.cpp endpoints.cpp wire_convert.cpp calls.cpp security.cpp)
 # (PRIVATE: the generated .c compiles into this library once, not into every user)
-target_link_libraries(rds_wire PUBLIC rds_session rds_jobs CycloneDDS::ddsc PRIVATE rds_wire_types)
+target_link_libraries(rds_wire PUBLIC rds_session rds_jobs rds_security_file CycloneDDS::ddsc PRIVATE rds_wire_types)
 # The generated header is included as "idl/rds.h": its directory's parent on the include path.
 target_include_directories(rds_wire PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/..)

@@ -19,6 +19,6 @@ target_include_directories(rds_fastdds_types SYSTEM PUBLIC ${gen})
 target_link_libraries(rds_fastdds_types PUBLIC fastrtps fastcdr)
 
 add_executable(rds-fastdds main.cpp fast_client.cpp fast_wire.cpp)
-target_link_libraries(rds-fastdds PRIVATE rds_fastdds_types rds_session rds_cli_util)
+target_link_libraries(rds-fastdds PRIVATE rds_fastdds_types rds_session rds_security_file rds_cli_util)
 target_include_directories(rds-fastdds PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(rds-fastdds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -11,9 +11,11 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <map>
+#include <thread>
 
 #include "rdsPubSubTypes.h"
 
@@ -69,7 +71,22 @@ dds::DataWriterQos request_qos() {
   return q;
 }
 
-dds::DomainParticipantQos participant_qos(const Transport& t) {
+// Fast DDS's names for the builtin security plugins and their files (the DDS Security spec's, 9.3.1, 9.4.1).
+void add_security(const wire::Security& s, dds::DomainParticipantQos& q) {
+  auto& p = q.properties().properties();
+  auto file = [](const std::string& path) { return "file://" + path; };  // (absolute: file:///...)
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file(s.identity_ca));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(s.certificate));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file(s.private_key));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file(s.permissions_ca));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file(s.governance));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file(s.permissions));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+dds::DomainParticipantQos participant_qos(const ParticipantOptions& t) {
   dds::DomainParticipantQos q = dds::PARTICIPANT_QOS_DEFAULT;
   q.name("rds-fastdds");
   // UDPv4 on the one interface only, no shared-memory transport (Cyclone cannot use Fast DDS's).
@@ -89,6 +106,7 @@ dds::DomainParticipantQos participant_qos(const Transport& t) {
   // not be as short, but Fast DDS's default (20 s, announced every 3 s) makes discovery slow to settle.
   q.wire_protocol().builtin.discovery_config.leaseDuration = seconds(10);
   q.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod = seconds(1);
+  if (t.security) add_security(*t.security, q);
   return q;
 }
 
@@ -104,7 +122,7 @@ ServerSeen seen(const fw::Announcement& a) {
 struct Client::Impl {
   dds::DomainParticipant* participant = nullptr;
   dds::Publisher* publisher = nullptr;
-  dds::Subscriber* subscriber = nullptr;
+  dds::Subscriber *subscriber = nullptr, *announce_subscriber = nullptr;
   dds::DataWriter* request = nullptr;
   dds::DataReader *reply = nullptr, *state = nullptr, *announce = nullptr;
   wire::ClientId id;
@@ -117,17 +135,18 @@ struct Client::Impl {
     participant->delete_contained_entities();
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
   }
-  std::optional<std::string> make(int domain, const Transport& t);
+  std::optional<std::string> make(int domain, const ParticipantOptions& t);
   void read_announcements();
   bool matched() const;
 };
 
-std::optional<std::string> Client::Impl::make(int domain, const Transport& t) {
+std::optional<std::string> Client::Impl::make(int domain, const ParticipantOptions& t) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   participant = factory->create_participant(domain, participant_qos(t));
   if (!participant)
     return "Fast DDS refused a participant on domain " + std::to_string(domain) + " (interface " +
-           t.interface + ")";
+           t.interface +
+           (t.security ? ", identity " + t.security->identity + ": Fast DDS's log above says why" : "") + ")";
   uint8_t guid[16];
   std::memcpy(guid, participant->guid().guidPrefix.value, 12);
   std::memcpy(guid + 12, participant->guid().entityId.value, 4);
@@ -146,17 +165,32 @@ std::optional<std::string> Client::Impl::make(int domain, const Transport& t) {
   dds::Topic* state_topic = topic(wire::kStateTopic, state_type);
   dds::Topic* announce_topic = topic(wire::kAnnounceTopic, announce_type);
   if (!request_topic || !reply_topic || !state_topic || !announce_topic) return "Fast DDS refused a topic";
-  publisher = participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-  subscriber = participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-  if (!publisher || !subscriber) return "Fast DDS refused a publisher or subscriber";
+  // With security the RRS topics are in the partition of the identity's name (its permissions grant that one
+  // alone), the announcement in the default partition.
+  dds::PublisherQos pq = dds::PUBLISHER_QOS_DEFAULT;
+  dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;
+  if (t.security) {
+    pq.partition().push_back(t.security->identity.c_str());
+    sq.partition().push_back(t.security->identity.c_str());
+  }
+  publisher = participant->create_publisher(pq);
+  subscriber = participant->create_subscriber(sq);
+  announce_subscriber = t.security ? participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT) : subscriber;
+  if (!publisher || !subscriber || !announce_subscriber) return "Fast DDS refused a publisher or subscriber";
   // Every reply and state sample of the topic reaches this client (a content filter would drop the union
   // replies that take `default`, Fast DDS 2.9): it keeps its own by client id, server and session.
-  reply = subscriber->create_datareader(reply_topic, reader_qos(false, wire::kCallWindow));
-  state = subscriber->create_datareader(state_topic, reader_qos(false, wire::kStateDepth));
+  // (Refused with security when the identity's permissions do not grant the topic in its partition.)
+  const std::string refused =
+      t.security ? " (do the permissions of " + t.security->identity + " grant it?)" : "";
+  if (!(reply = subscriber->create_datareader(reply_topic, reader_qos(false, wire::kCallWindow))))
+    return "Fast DDS refused a reader of " + std::string(wire::kReplyTopic) + refused;
+  if (!(state = subscriber->create_datareader(state_topic, reader_qos(false, wire::kStateDepth))))
+    return "Fast DDS refused a reader of " + std::string(wire::kStateTopic) + refused;
   // Depth 2: a stopping server's last announcement ("shutting down") beside its disposal.
-  announce = subscriber->create_datareader(announce_topic, reader_qos(true, 2));
-  request = publisher->create_datawriter(request_topic, request_qos());
-  if (!reply || !state || !announce || !request) return "Fast DDS refused a reader or writer";
+  if (!(announce = announce_subscriber->create_datareader(announce_topic, reader_qos(true, 2))))
+    return "Fast DDS refused a reader of " + std::string(wire::kAnnounceTopic) + refused;
+  if (!(request = publisher->create_datawriter(request_topic, request_qos())))
+    return "Fast DDS refused a writer of " + std::string(wire::kRequestTopic) + refused;
   return std::nullopt;
 }
 
@@ -187,11 +221,11 @@ bool Client::Impl::matched() const {
 Client::Client(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Client::~Client() = default;
 
-Expected<std::unique_ptr<Client>> Client::connect(int domain, const Transport& transport) {
+Expected<std::unique_ptr<Client>> Client::connect(int domain, const ParticipantOptions& options) {
   if (domain < 0 || domain > 232)
     return Error{"--domain: must be in [0, 232] (got " + std::to_string(domain) + ")"};
   auto impl = std::make_unique<Impl>();
-  if (auto bad = impl->make(domain, transport)) return Error{*bad};
+  if (auto bad = impl->make(domain, options)) return Error{*bad};
   return std::unique_ptr<Client>(new Client(std::move(impl)));
 }
 

@@ -11,16 +11,21 @@
 #include <vector>
 
 #include "client_cpp/fastdds/fast_wire.hpp"
+#include "idl/security_file.hpp"
 #include "idl/wire_contract.hpp"
 #include "sim/core/expected.hpp"
 
 namespace rds::fastdds {
 
-// Where the participant talks: UDPv4 on one interface address, discovery sent to these peers (unicast: the
-// plant networks RDS is for, and this machine's loopback, may have no multicast).
-struct Transport {
+struct ParticipantOptions {
+  // Where the participant talks: UDPv4 on one interface address, discovery sent to these peers (unicast:
+  // the plant networks RDS is for, and this machine's loopback, may have no multicast).
   std::string interface = "127.0.0.1";
   std::vector<std::string> peers = {"127.0.0.1"};
+  // DDS Security with Fast DDS's builtin plugins (PKI-DH, Access-Permissions, AES-GCM-GMAC) and this
+  // identity; the RRS topics then in the partition of its name, as rds-server's permissions want it
+  // (docs/security.md).
+  std::optional<wire::Security> security;
 };
 
 // A server as its announcement describes it.
@@ -52,7 +57,7 @@ struct StateStep {
 class Client {
  public:
   // A participant on `domain` with the wire's endpoints; the error says what Fast DDS refused.
-  static Expected<std::unique_ptr<Client>> connect(int domain, const Transport& transport);
+  static Expected<std::unique_ptr<Client>> connect(int domain, const ParticipantOptions& options);
   ~Client();
   wire::ClientId id() const;
   // The servers announced within `wait_s` (each once, the newest announcement).

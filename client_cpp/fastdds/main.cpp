@@ -18,8 +18,9 @@ namespace {
 
 struct Common {
   int domain = -1;  // -1: $RDS_DOMAIN, else 0
-  Transport transport;
-  double wait_s = 5;  // how long to look for servers
+  ParticipantOptions participant;
+  std::string secure;  // DDS Security: the identity's file ("": $RDS_SECURE, else none)
+  double wait_s = 5;   // how long to look for servers
 };
 
 struct SimulateArgs {
@@ -36,7 +37,16 @@ std::unique_ptr<Client> connect(const Common& c) {
     const char* env = std::getenv("RDS_DOMAIN");
     domain = env ? std::atoi(env) : 0;
   }
-  auto client = Client::connect(domain, c.transport);
+  ParticipantOptions options = c.participant;
+  std::string secure = c.secure;
+  if (secure.empty())
+    if (const char* env = std::getenv("RDS_SECURE")) secure = env;
+  if (!secure.empty()) {
+    auto security = wire::read_security_file(secure);
+    if (!security) throw cli::UsageError("--secure: " + security.error());
+    options.security = std::move(security).value();
+  }
+  auto client = Client::connect(domain, options);
   if (!client) throw cli::UsageError(client.error());
   return std::move(client).value();
 }
@@ -202,11 +212,14 @@ void run_simulate(const Common& c, const SimulateArgs& a) {
 
 void add_common(CLI::App* sub, Common& c) {
   sub->add_option("--domain", c.domain, "DDS domain id (default: $RDS_DOMAIN, else 0)");
-  sub->add_option("--interface", c.transport.interface,
+  sub->add_option("--interface", c.participant.interface,
                   "the address of the network interface to use (UDPv4; default 127.0.0.1)");
-  sub->add_option("--peer", c.transport.peers,
+  sub->add_option("--peer", c.participant.peers,
                   "where to send discovery, unicast (repeatable; default 127.0.0.1)");
   sub->add_option("--wait", c.wait_s, "how long to look for servers [s] (default 5)");
+  sub->add_option(
+      "--secure", c.secure,
+      "DDS Security: this identity's file (rds-security/1, scripts/make-pki.sh; default $RDS_SECURE)");
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "tests/cli/cli_run.hpp"
 #include "tests/server/server_fixture.hpp"
+#include "tests/server/test_pki.hpp"
 
 namespace rds {
 namespace {
@@ -21,7 +22,7 @@ class FastDdsTest : public ::testing::Test {
   void SetUp() override {
     dir_ = ::testing::TempDir() + "/rds-fastdds-" + std::to_string(getpid());
     std::filesystem::create_directories(dir_);
-    server_ = std::make_unique<test::ServerProcess>(domain_.domain(), "rds-fastdds-test");
+    server_ = std::make_unique<test::ServerProcess>(domain_.domain(), "rds-fastdds-test", server_args_);
   }
   void TearDown() override {
     server_.reset();
@@ -45,9 +46,20 @@ class FastDdsTest : public ::testing::Test {
     std::ofstream(path) << slurp(source("models/puma560.json")) << std::string(96 << 10, ' ') << "\n";
     return path;
   }
+  std::vector<std::string> server_args_;
   test::DomainLock domain_;
   std::unique_ptr<test::ServerProcess> server_;
   std::string dir_;
+};
+
+// rds-server with DDS Security (docs/security.md): Fast DDS's builtin plugins against Cyclone's.
+class SecureFastDdsTest : public FastDdsTest {
+ protected:
+  void SetUp() override {
+    ASSERT_LE(domain_.domain(), 230) << "Cyclone 0.10 secures domains 0..230 only";
+    server_args_ = {"--secure", test::identity("server")};
+    FastDdsTest::SetUp();
+  }
 };
 
 TEST_F(FastDdsTest, TheServerIsDiscoveredByItsAnnouncement) {
@@ -108,6 +120,38 @@ TEST_F(FastDdsTest, AServerNotThereIsNamedWithTheServersThatAre) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("no server nosuch discovered"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(server_->id()), std::string::npos) << r.err;
+}
+
+TEST_F(SecureFastDdsTest, AnAuthenticatedFastDdsClientRunsTheProgramAsInProcess) {
+  // Authentication, access control and encryption as the server's governance asks (RTPS signed, the RRS
+  // topics and discovery encrypted), with the RRS topics in the partition of client_b, the identity's own.
+  const std::string program = "models/programs/puma_corner.json";
+  const CliRun r = fastdds("simulate --secure " + test::identity("client_b") + " --server " + server_->id() +
+                           " --wait 20 --model models/puma560.json --program " + program + " --out " + dir_ +
+                           "/replies.csv --state-out " + dir_ + "/state.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const nlohmann::json j = r.json();
+  EXPECT_EQ(j["ok"], true);
+  EXPECT_EQ(j["state_missing"], 0);
+  const std::string local = local_trace(program);
+  EXPECT_EQ(slurp(dir_ + "/replies.csv"), local) << "the secure trace from the replies differs";
+  EXPECT_EQ(slurp(dir_ + "/state.csv"), local) << "the secure state stream differs";
+}
+
+TEST_F(SecureFastDdsTest, NoIdentityAnotherCaOrNoRrsPermissionFindsNoServer) {
+  for (const char* who : {"", "intruder", "norrs"}) {
+    const std::string secure = *who ? " --secure " + test::identity(who) : "";
+    const CliRun r = fastdds("servers --wait 4" + secure);
+    // Refused by the server (no server announced to it), or by Fast DDS's own access control (no reader).
+    EXPECT_EQ(r.out.find(server_->id()), std::string::npos) << (*who ? who : "no identity") << ": " << r.out;
+    if (r.exit_code == 0) {
+      EXPECT_EQ(r.json().size(), 0u) << who << ": " << r.out;
+    }
+  }
+  // The same command with an identity the permissions grant finds it.
+  const CliRun granted = fastdds("servers --wait 8 --secure " + test::identity("client_a"));
+  ASSERT_EQ(granted.exit_code, 0) << granted.err;
+  EXPECT_NE(granted.out.find(server_->id()), std::string::npos) << granted.out;
 }
 
 }  // namespace

@@ -22,6 +22,7 @@
 #include "sim/model/load_model.hpp"
 #include "sim/rcs/program_json.hpp"
 #include "tests/server/server_fixture.hpp"
+#include "tests/server/test_pki.hpp"
 
 namespace rds {
 namespace {
@@ -33,22 +34,7 @@ std::string source(const std::string& rel) {
   return std::string(RDS_SOURCE_DIR) + "/" + rel;
 }
 
-// The test PKI, made once for the test program (and removed at its end).
-const std::string& pki() {
-  struct Dir {
-    std::string path = "/tmp/rds-test-pki-" + std::to_string(getpid());
-    Dir() {
-      const std::string cmd = source("scripts/make-pki.sh") + " " + path + " >/dev/null";
-      EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
-    }
-    ~Dir() { std::filesystem::remove_all(path); }
-  };
-  static const Dir dir;
-  return dir.path;
-}
-std::string identity(const std::string& name) {
-  return pki() + "/" + name + ".json";
-}
+using test::identity;
 
 // A child process's exit status and its standard output.
 std::pair<int, std::string> run(const std::string& cmd) {
