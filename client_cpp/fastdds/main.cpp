@@ -13,6 +13,15 @@
 #include "sim/rcs/program_json.hpp"
 #include "sim/session/run_trace.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+// Debian's libfastrtps 2.9 deletes its statistics readers through a base of another size (a sized delete of
+// 56 bytes for 64 allocated, in RTPSReader::~RTPSReader): ASan's new-delete-type-mismatch aborts on it at
+// every exit. That is Fast DDS's, not this program's; the check stays on for everything else ASan sees.
+extern "C" const char* __asan_default_options() {
+  return "new_delete_type_mismatch=0";
+}
+#endif
+
 namespace rds::fastdds {
 namespace {
 

@@ -238,12 +238,13 @@ TEST_F(JobServerTest, KilledWithJobsQueuedAndRunningAndRestartedEveryJobFinishes
   start(data, args);  // the same directory; another worker id
   auto c = connect();
   JobQueue q(*c, server_->id(), "ann");
-  const std::vector<JobInfo> end = wait_all(q, ids);
+  // (24 conditions on ODE: about a minute under ASan alone, more beside other test processes)
+  const std::vector<JobInfo> end = wait_all(q, ids, 200);
   ASSERT_EQ(end.size(), ids.size());
   EXPECT_EQ(server_->stop(), 0);
   auto store = open_store(data);
   for (const JobInfo& j : end) {
-    EXPECT_EQ(j.state, JobState::Done) << j.id << ": " << j.error;
+    ASSERT_EQ(j.state, JobState::Done) << j.id << ": " << j.error;  // (else it has no results.json to read)
     EXPECT_EQ(j.conditions_done, 4) << j.id;
     // The jobs running at the kill were claimed again after their lease ran out; the others at least once
     // (a worker stalled past its lease while the other one claimed would count one more: no result twice).
