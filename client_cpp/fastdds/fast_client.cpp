@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "rdsPubSubTypes.h"
+#include "sim/rcs/messages.hpp"
 
 namespace rds::fastdds {
 
@@ -223,7 +224,7 @@ Client::~Client() = default;
 
 Expected<std::unique_ptr<Client>> Client::connect(int domain, const ParticipantOptions& options) {
   if (domain < 0 || domain > 232)
-    return Error{"--domain: must be in [0, 232] (got " + std::to_string(domain) + ")"};
+    return Error{"the DDS domain id must be in [0, 232] (got " + std::to_string(domain) + ")"};
   auto impl = std::make_unique<Impl>();
   if (auto bad = impl->make(domain, options)) return Error{*bad};
   return std::unique_ptr<Client>(new Client(std::move(impl)));
@@ -304,7 +305,7 @@ Reply Client::call(const std::string& server, uint64_t session, const fw::CallAr
   const bool gone = !impl_->servers.count(server);
   out.status = gone ? RrsStatus::ServerLost : RrsStatus::Timeout;
   out.text = std::string(service) + ": no reply from server " + server + " within " +
-             std::to_string(timeout_s).substr(0, 4) + " s" + (gone ? " (the server is gone)" : "");
+             format_text("%g s", timeout_s) + (gone ? " (the server is gone)" : "");
   return out;
 }
 
@@ -373,13 +374,15 @@ RrsStatus Port::finish_program() {
 
 RrsStatus Port::get_next_step(StepOutput& out) {
   Reply r = call(service(fw::GET_NEXT_STEP), "GET_NEXT_STEP");
-  if (static_cast<int>(r.status) >= 0) out = from_fast(r.result.step());
+  // (Fast DDS's union getters throw for another member than the discriminator's: look first.)
+  if (static_cast<int>(r.status) >= 0 && r.result._d() == fw::GET_NEXT_STEP) out = from_fast(r.result.step());
   return r.status;
 }
 
 std::optional<RcsMessage> Port::get_message() {
   Reply r = call(service(fw::GET_MESSAGE), "GET_MESSAGE");
-  if (static_cast<int>(r.status) < 0 || r.result.message().severity() < 0) return std::nullopt;
+  if (static_cast<int>(r.status) < 0 || r.result._d() != fw::GET_MESSAGE || r.result.message().severity() < 0)
+    return std::nullopt;
   return from_fast(r.result.message());
 }
 
