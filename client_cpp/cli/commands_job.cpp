@@ -77,7 +77,8 @@ std::string queue_server(client::Client& c, const JobArgs& a) {
     std::vector<std::string> with_queue;
     for (const client::ServerInfo& s : c.servers())
       if (s.job_workers >= 0) with_queue.push_back(s.id);
-    if (with_queue.size() == 1) return find_server(c, {with_queue[0], a.remote.domain, a.remote.wait_s}).id;
+    if (with_queue.size() == 1)
+      return find_server(c, {with_queue[0], a.remote.domain, a.remote.wait_s, a.remote.secure}).id;
     if (with_queue.size() > 1) {
       std::string list;
       for (const std::string& s : with_queue) list += (list.empty() ? "" : ", ") + s;

@@ -73,7 +73,7 @@ class JobServerTest : public ::testing::Test {
     server_ = std::make_unique<ServerProcess>(domain_.domain(), "rds-jobs", args);
   }
   std::unique_ptr<client::Client> connect() {
-    auto c = client::Client::connect({domain_.domain(), 10});
+    auto c = client::Client::connect({domain_.domain(), 10, {}});
     EXPECT_TRUE(c.ok()) << c.error();
     if (!c.ok()) return nullptr;
     EXPECT_TRUE(c.value()->wait_for_server(server_->id(), 20)) << "server not discovered";
