@@ -11,7 +11,7 @@ target_include_directories(rds_client_shared INTERFACE $<INSTALL_INTERFACE:inclu
 
 # The command lines' shared parts (flags, JSON output, files written whole): rds and rds-fastdds.
 add_library(rds_cli_util cli/cli_util.cpp)
-target_link_libraries(rds_cli_util PUBLIC rds_session CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(rds_cli_util PUBLIC rds_session rds_security_file CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(rds cli/main.cpp cli/commands_kinematics.cpp cli/commands_dynamics.cpp
                    cli/commands_swing.cpp cli/commands_design.cpp cli/commands_plan.cpp

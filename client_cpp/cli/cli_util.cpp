@@ -227,4 +227,24 @@ std::string progress_bar(size_t done, size_t total, int width) {
   return std::string("[").append(filled, '#').append(static_cast<size_t>(width) - filled, '.').append("]");
 }
 
+int dds_domain(int flag) {
+  if (flag >= 0) return flag;
+  const char* env = std::getenv("RDS_DOMAIN");
+  if (!env) return 0;
+  const std::optional<double> d = parse_decimal(env);
+  if (!d || *d < 0 || *d > 232 || *d != static_cast<int>(*d))
+    throw UsageError("RDS_DOMAIN: must be a domain id in [0, 232] (got " + quoted_value(env) + ")");
+  return static_cast<int>(*d);
+}
+
+std::optional<wire::Security> dds_security(const std::string& flag, std::string* path) {
+  const char* env = std::getenv("RDS_SECURE");
+  const std::string file = !flag.empty() ? flag : env ? env : "";
+  if (path) *path = file;
+  if (file.empty()) return std::nullopt;
+  auto s = wire::read_security_file(file);
+  if (!s) throw UsageError((flag.empty() ? "RDS_SECURE: " : "--secure: ") + s.error());
+  return std::move(s).value();
+}
+
 }  // namespace rds::cli

@@ -4,12 +4,14 @@
 #include <algorithm>
 #include <array>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "idl/security_file.hpp"
 #include "sim/core/enum_names.hpp"
 #include "sim/model/robot_model.hpp"
 #include "sim/rcs/messages.hpp"
@@ -103,5 +105,12 @@ class OutputFile {
 
 // Writes `text` to `path` (a plot, a report) through an OutputFile.
 void write_text_file(const std::string& path, const std::string& flag, const std::string& text);
+
+// The DDS side of a command line, whatever its DDS vendor (rds, rds-fastdds):
+// the domain of --domain (`flag` ≥ 0), else $RDS_DOMAIN, else 0; a bad $RDS_DOMAIN is a UsageError.
+int dds_domain(int flag);
+// The identity file of --secure (`flag`), else $RDS_SECURE ("": none), checked: a bad file is a UsageError
+// naming where it came from. The identity as read, or none.
+std::optional<wire::Security> dds_security(const std::string& flag, std::string* path = nullptr);
 
 }  // namespace rds::cli

@@ -6,20 +6,13 @@
 
 #include "client_cpp/cli/commands.hpp"
 #include "client_cpp/cli/remote.hpp"
-#include "idl/security.hpp"
 #include "sim/core/input_text.hpp"
 
 namespace rds::cli {
 namespace {
 
 int domain_of(const RemoteArgs& a) {
-  if (a.domain >= 0) return a.domain;
-  const char* env = std::getenv("RDS_DOMAIN");
-  if (!env) return 0;
-  const std::optional<double> d = parse_decimal(env);
-  if (!d || *d < 0 || *d > 232 || *d != static_cast<int>(*d))
-    throw UsageError("RDS_DOMAIN: must be a domain id in [0, 232] (got " + quoted_value(env) + ")");
-  return static_cast<int>(*d);
+  return dds_domain(a.domain);
 }
 
 std::string join(const std::vector<std::string>& v) {
@@ -87,12 +80,8 @@ void add_secure_option(CLI::App* sub, RemoteArgs& a) {
 }
 
 std::unique_ptr<client::Client> connect_client(const RemoteArgs& a) {
-  client::ClientOptions o{domain_of(a), 10, a.secure};
-  const char* env = std::getenv("RDS_SECURE");
-  if (o.secure.empty() && env) o.secure = env;
-  if (!o.secure.empty())  // a bad file is misuse (exit 2), not a failure of DDS
-    if (auto s = wire::read_security_file(o.secure); !s)
-      throw UsageError((a.secure.empty() ? "RDS_SECURE: " : "--secure: ") + s.error());
+  client::ClientOptions o{domain_of(a), 10, {}};
+  dds_security(a.secure, &o.secure);  // a bad file is misuse (exit 2), not a failure of DDS
   auto c = client::Client::connect(o);
   if (!c) throw std::runtime_error("DDS: " + c.error());
   return std::move(c).value();

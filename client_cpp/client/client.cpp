@@ -398,7 +398,8 @@ std::unique_ptr<StateSubscription> Client::subscribe(const std::string& server, 
 std::optional<StateSample> StateSubscription::next(double timeout_s) {
   std::optional<StateSample> got;
   impl_->r.take_one<rds_wire_State>(timeout_s, [&](const rds_wire_State& w) {
-    got = StateSample{w.session, w.step, wire::from_wire(w.output), w.stream_status, w.cycle_time_s, w.stopped};
+    got =
+        StateSample{w.session, w.step, wire::from_wire(w.output), w.stream_status, w.cycle_time_s, w.stopped};
   });
   return got;
 }

@@ -41,22 +41,10 @@ struct SimulateArgs {
 };
 
 std::unique_ptr<Client> connect(const Common& c) {
-  int domain = c.domain;
-  if (domain < 0) {
-    const char* env = std::getenv("RDS_DOMAIN");
-    domain = env ? std::atoi(env) : 0;
-  }
   ParticipantOptions options = c.participant;
-  std::string secure = c.secure;
-  if (secure.empty())
-    if (const char* env = std::getenv("RDS_SECURE")) secure = env;
-  if (!secure.empty()) {
-    auto security = wire::read_security_file(secure);
-    if (!security) throw cli::UsageError("--secure: " + security.error());
-    options.security = std::move(security).value();
-  }
-  auto client = Client::connect(domain, options);
-  if (!client) throw cli::UsageError(client.error());
+  options.security = cli::dds_security(c.secure);
+  auto client = Client::connect(cli::dds_domain(c.domain), options);
+  if (!client) throw std::runtime_error(client.error());
   return std::move(client).value();
 }
 
@@ -220,12 +208,14 @@ void run_simulate(const Common& c, const SimulateArgs& a) {
 }
 
 void add_common(CLI::App* sub, Common& c) {
-  sub->add_option("--domain", c.domain, "DDS domain id (default: $RDS_DOMAIN, else 0)");
+  sub->add_option("--domain", c.domain, "DDS domain id, 0..232 (default: $RDS_DOMAIN, else 0)")
+      ->check(CLI::Range(0, 232));
   sub->add_option("--interface", c.participant.interface,
                   "the address of the network interface to use (UDPv4; default 127.0.0.1)");
   sub->add_option("--peer", c.participant.peers,
                   "where to send discovery, unicast (repeatable; default 127.0.0.1)");
-  sub->add_option("--wait", c.wait_s, "how long to look for servers [s] (default 5)");
+  sub->add_option("--wait", c.wait_s, "how long to look for servers [s] (default 5)")
+      ->check(CLI::Range(0.0, 600.0));
   sub->add_option(
       "--secure", c.secure,
       "DDS Security: this identity's file (rds-security/1, scripts/make-pki.sh; default $RDS_SECURE)");
