@@ -227,6 +227,12 @@ class LoopbackCapture {
     at.sll_ifindex = static_cast<int>(if_nametoindex("lo"));
     timeval tv{0, 100000};
     setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    // A run is ~1 000 packets in bursts; the default buffer (~200 KiB) overflowed in a loaded CI run (204 of
+    // 264 plain values seen). As root the buffer may be forced past rmem_max; drops() says if it still was
+    // not enough.
+    const int buffer = 64 << 20;
+    if (setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &buffer, sizeof buffer) != 0)
+      setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &buffer, sizeof buffer);
     if (bind(fd_, reinterpret_cast<sockaddr*>(&at), sizeof at) != 0) {
       close(fd_);
       fd_ = -1;
@@ -239,16 +245,28 @@ class LoopbackCapture {
   std::string stop() {
     stop_ = true;
     if (thread_.joinable()) thread_.join();
-    if (fd_ >= 0) close(fd_), fd_ = -1;
+    if (fd_ >= 0) {
+      tpacket_stats stats{};
+      socklen_t len = sizeof stats;
+      if (getsockopt(fd_, SOL_PACKET, PACKET_STATISTICS, &stats, &len) == 0) drops_ = stats.tp_drops;
+      close(fd_), fd_ = -1;
+    }
     return bytes_;
   }
   size_t packets() const { return packets_; }
+  // Frames the kernel dropped for a full buffer: a dropped frame's values were never looked at.
+  size_t drops() const { return drops_; }
 
  private:
   void loop() {
     std::vector<unsigned char> frame(1 << 16);
     while (!stop_) {
-      const ssize_t n = recv(fd_, frame.data(), frame.size(), 0);
+      sockaddr_ll from{};
+      socklen_t from_len = sizeof from;
+      const ssize_t n =
+          recvfrom(fd_, frame.data(), frame.size(), 0, reinterpret_cast<sockaddr*>(&from), &from_len);
+      // lo shows each packet twice, going out and coming in: one copy is enough.
+      if (from.sll_pkttype == PACKET_OUTGOING) continue;
       if (n < static_cast<ssize_t>(sizeof(ether_header) + sizeof(iphdr) + sizeof(udphdr))) continue;
       // (Copied out: the headers in a frame are not aligned for their structs.)
       ether_header eth;
@@ -270,6 +288,7 @@ class LoopbackCapture {
     }
   }
   int lo_port_, fd_ = -1;
+  size_t drops_ = 0;
   std::atomic<bool> stop_{false};
   std::thread thread_;
   std::string bytes_;
@@ -318,9 +337,12 @@ TEST_F(SecureServerTest, ThePacketsOfASecureRunCarryNoJointValueInClearAndThoseO
   const size_t in_secure = found_in(secure_bytes, secure_values),
                in_plain = found_in(plain_bytes, plain_values);
   std::printf(
-      "secure: %zu packets, %zu bytes, %zu of %zu joint values in clear; plain: %zu packets, %zu of %zu\n",
-      secure_wire.packets(), secure_bytes.size(), in_secure, secure_values.size(), plain_wire.packets(),
-      in_plain, plain_values.size());
+      "secure: %zu packets (%zu dropped), %zu bytes, %zu of %zu joint values in clear; plain: %zu packets "
+      "(%zu "
+      "dropped), %zu of %zu\n",
+      secure_wire.packets(), secure_wire.drops(), secure_bytes.size(), in_secure, secure_values.size(),
+      plain_wire.packets(), plain_wire.drops(), in_plain, plain_values.size());
+  EXPECT_EQ(secure_wire.drops() + plain_wire.drops(), 0u) << "the capture missed packets";
   EXPECT_GT(secure_bytes.size(), 100000u) << "the capture saw the secure run";
   EXPECT_EQ(in_secure, 0u);
   EXPECT_GT(in_plain, plain_values.size() * 9 / 10);
