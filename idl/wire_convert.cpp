@@ -127,8 +127,9 @@ Problem from_wire(const rds_wire_MotionSpec& w, MotionSpec& m) {
 
 void to_wire(const SessionOptions& o, rds_wire_SessionOptions& w) {
   w.dynamics = static_cast<int32_t>(o.dynamics);
-  w.planner = {o.planner.ipo_cycle, o.planner.override_speed,    o.planner.override_acc,
-               o.planner.strict,    o.planner.max_motion_cycles, o.planner.max_queued_cycles};
+  w.planner = {o.planner.ipo_cycle,      o.planner.override_speed,    o.planner.override_acc,
+               o.planner.strict,         o.planner.max_motion_cycles, o.planner.max_queued_cycles,
+               o.planner.lookahead_depth};
   w.substep_max = o.substep_max;
   w.following_error_max = o.following_error_max;
   w.velocity_feedforward = o.velocity_feedforward;
@@ -142,6 +143,7 @@ Problem from_wire(const rds_wire_SessionOptions& w, SessionOptions& o) {
   o.planner.strict = w.planner.strict;
   o.planner.max_motion_cycles = static_cast<long>(w.planner.max_motion_cycles);
   o.planner.max_queued_cycles = static_cast<long>(w.planner.max_queued_cycles);
+  o.planner.lookahead_depth = w.planner.lookahead_depth;  // (the session checks its range)
   o.substep_max = w.substep_max;
   o.following_error_max = w.following_error_max;
   o.velocity_feedforward = w.velocity_feedforward;

@@ -1,5 +1,7 @@
 #include "server/dispatch.hpp"
 
+#include "sim/core/input_text.hpp"
+
 namespace rds::server {
 namespace {
 
@@ -20,7 +22,7 @@ RrsStatus run(Session& s, const wire::Call& c, wire::Reply& r) {
         auto at = c.first_next == 1 ? ids.begin() : std::find(ids.begin(), ids.end(), c.id);
         if (c.first_next == 2 && at != ids.end()) ++at;
         if (at == ids.end()) {
-          r.text = "GET_RCS_DATA: no parameter after \"" + c.id + "\"";
+          r.text = "GET_RCS_DATA: no parameter after " + quoted_value(c.id);
           return RrsStatus::InvalidArgument;
         }
         id = *at;

@@ -121,8 +121,8 @@ void Server::open_session(wire::Call call) {
 
 Expected<RobotModelPtr> Server::model_named(const std::string& name) {
   if (!plain_file_name(name))
-    return Error{"model_name \"" + name.substr(0, 128) +
-                 "\" is not a model name (letters, digits, '-', '_', '.')"};
+    return Error{"model_name " + quoted_value(name) +
+                 " is not a model name (letters, digits, '-', '_', '.')"};
   const std::filesystem::path path =
       std::filesystem::path(config_.models_dir) / (name.ends_with(".json") ? name : name + ".json");
   std::lock_guard lock(models_mutex_);  // machine data is immutable: one load per name

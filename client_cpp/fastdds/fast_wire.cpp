@@ -84,6 +84,7 @@ fw::SessionOptions to_fast(const SessionOptions& o) {
   p.override_speed(o.planner.override_speed), p.override_acc(o.planner.override_acc);
   p.strict(o.planner.strict);
   p.max_motion_cycles(o.planner.max_motion_cycles), p.max_queued_cycles(o.planner.max_queued_cycles);
+  p.lookahead_depth(o.planner.lookahead_depth);
   w.substep_max(o.substep_max);
   w.following_error_max(o.following_error_max);
   w.velocity_feedforward(o.velocity_feedforward);

@@ -125,7 +125,7 @@ bool Session::read_rcs_data(const std::string& id, RcsParameter& out) const {
 RrsStatus Session::get_rcs_data(const std::string& id, RcsParameter& out) {
   if (auto bad = wrong_state("GET_RCS_DATA", Needs::Session)) return *bad;
   if (!read_rcs_data(id, out))
-    return fail(RrsStatus::InvalidArgument, "GET_RCS_DATA: no parameter \"" + id + "\"");
+    return fail(RrsStatus::InvalidArgument, "GET_RCS_DATA: no parameter " + quoted_value(id));
   return RrsStatus::Ok;
 }
 
@@ -180,7 +180,7 @@ RrsStatus Session::modify_rcs_data(const std::string& id, const std::string& con
   if (auto bad = wrong_state("MODIFY_RCS_DATA", Needs::Session)) return *bad;
   RcsParameter current;
   if (!read_rcs_data(id, current))
-    return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: no parameter \"" + id + "\"");
+    return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: no parameter " + quoted_value(id));
   if (!current.writable)
     return fail(RrsStatus::InvalidArgument, "MODIFY_RCS_DATA: \"" + id + "\" is read-only");
   const std::optional<double> parsed = parse_decimal(contents);

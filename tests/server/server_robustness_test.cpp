@@ -52,6 +52,12 @@ TEST_F(ServerTest, UnknownSessionsModelsAndServicesAreRefusedWithTheirCode) {
   auto [escape, none2] = client_->open(server_->id(), model("../CMakeLists"));
   EXPECT_EQ(escape.status, RrsStatus::UnknownModel);
   EXPECT_NE(escape.text.find("is not a model name"), std::string::npos) << escape.text;
+  // A name with a line break is quoted escaped: a reply text is one line (the wire fuzzer's finding,
+  // tests/fuzz/regressions/wire/model_name_line_break.bin).
+  auto [broken, none3] = client_->open(server_->id(), model("p\nma560"));
+  EXPECT_EQ(broken.status, RrsStatus::UnknownModel);
+  EXPECT_EQ(broken.text.find('\n'), std::string::npos) << broken.text;
+  EXPECT_NE(broken.text.find("\"p\\nma560\" is not a model name"), std::string::npos) << broken.text;
   client::Client::Open both = model("puma560");
   both.model_json = "{}";
   EXPECT_EQ(client_->open(server_->id(), both).first.status, RrsStatus::InvalidArgument);

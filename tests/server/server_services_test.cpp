@@ -313,6 +313,37 @@ TEST_F(ServicesTest, AfterTerminateEveryServiceIsAWrongStateButTheSessionIsGone)
   }
 }
 
+TEST_F(ServicesTest, EveryOptionOfInitializeReachesTheSession) {
+  // Options off every default: each RCS data item of the remote session reads as in process (lookahead_depth
+  // was once lost on the wire, and the server's default 3 ran instead).
+  SessionOptions o;
+  o.dynamics = DynamicsBackend::Reference;
+  o.planner.ipo_cycle = 0.008;
+  o.planner.override_speed = 0.5;
+  o.planner.lookahead_depth = 0;
+  o.planner.max_motion_cycles = 1234;
+  o.planner.max_queued_cycles = 5678;
+  o.substep_max = 4e-4;
+  o.velocity_feedforward = false;
+  auto opened = Session::initialize(m, o);
+  ASSERT_TRUE(opened.ok()) << opened.error();
+  client::Client::Open open = model("puma560");
+  open.options = o;
+  auto [r, there] = client_->open(server_->id(), open);
+  ASSERT_EQ(r.status, RrsStatus::Ok) << r.text;
+  for (const std::string& id : opened.value()->rcs_parameter_ids()) {
+    Session::RcsParameter want;
+    ASSERT_EQ(opened.value()->get_rcs_data(id, want), RrsStatus::Ok) << id;
+    const Reply got = there->get_rcs_data(id);
+    ASSERT_EQ(got.status, RrsStatus::Ok) << id << ": " << got.text;
+    EXPECT_EQ(got.parameter.contents, want.contents) << id;
+  }
+  open.options.planner.lookahead_depth = 6;  // past the range: refused by name, as in process
+  const Reply refused = client_->open(server_->id(), open).first;
+  EXPECT_EQ(refused.status, RrsStatus::InvalidArgument);
+  EXPECT_NE(refused.text.find("lookahead_depth"), std::string::npos) << refused.text;
+}
+
 TEST_F(ServicesTest, ResultsCrossTheWireUnchanged) {
   const VecX q = deg({10, 50, -135, 15, 40, -15});
   Iso3 X;

@@ -108,6 +108,7 @@ RrsStatus checked(Session& s, const Call& c) {
     const bool names = last && (last->text.find(c.service) != std::string::npos ||
                                 (st == RrsStatus::MotionRefused && last->text.find("motion ") == 0));
     EXPECT_TRUE(names) << c.service << ": " << (last ? last->text : "(no message)");
+    if (last) EXPECT_EQ(last->text.find('\n'), std::string::npos) << "not one line: " << last->text;
   }
   return st;
 }
@@ -198,10 +199,16 @@ TEST_F(SessionTest, BadArgumentsOfEveryKindChangeNothing) {
       {"MODIFY_RCS_DATA", [](Session& s) { return s.modify_rcs_data("A1.gear_ratio", "1"); }},
       {"MODIFY_RCS_DATA", [](Session& s) { return s.modify_rcs_data("A7.K_PP", "1"); }},
       {"MODIFY_RCS_DATA", [](Session& s) { return s.modify_rcs_data("A1.K_PP", "-3"); }},
+      {"MODIFY_RCS_DATA", [](Session& s) { return s.modify_rcs_data("A1.\nK_PP", "1"); }},  // quoted escaped
       {"GET_RCS_DATA",
        [](Session& s) {
          Session::RcsParameter p;
          return s.get_rcs_data("", p);
+       }},
+      {"GET_RCS_DATA",
+       [](Session& s) {
+         Session::RcsParameter p;
+         return s.get_rcs_data("A1.\r\nK_PP", p);
        }},
       {"GET_FORWARD_KINEMATIC",
        [&](Session& s) {
