@@ -5,6 +5,10 @@
 // header depends on a DDS implementation.
 #include <cstddef>
 #include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "sim/core/input_text.hpp"
 
 namespace rds::wire {
 
@@ -24,6 +28,25 @@ inline constexpr int32_t kCallWindow = 256;
 inline constexpr int32_t kStateDepth = 64;
 // [bytes] INITIALIZE's model document (the server refuses a larger one by its reply).
 inline constexpr size_t kMaxModelJsonBytes = 1 << 20;
+
+// The layout of idl/rds.idl's types, named at the end of a server's Announcement.version ("rds-server 0.4
+// (RRS-I over DDS, rds-wire/2)"). Every type is @final, so endpoints of two layouts cannot talk: a request of
+// another layout is refused by the reader's deserialiser and never answered. A client checks it before its
+// first call instead of timing out. 2: PlannerSettings.lookahead_depth (2026-12-18).
+inline constexpr std::string_view kWireVersion = "rds-wire/2";
+// "" when a server announcing `version` speaks kWireVersion; else why `server` cannot be used.
+inline std::string other_wire(const std::string& server, std::string_view version) {
+  const size_t at = version.rfind("rds-wire/");
+  size_t end = at;
+  while (end < version.size() && version[end] != ')' && version[end] != ',' && version[end] != ' ') ++end;
+  const std::string_view theirs =
+      at == std::string_view::npos ? "no rds-wire version" : version.substr(at, end - at);
+  if (theirs == kWireVersion) return "";
+  return "server " + server + " speaks " +
+         (at == std::string_view::npos ? std::string(theirs) : quoted_value(theirs)) + " (its version " +
+         quoted_value(version) + "), this client " + std::string(kWireVersion) +
+         ": build both from the same idl/rds.idl";
+}
 
 // The client id a request carries (Request.client_hi, client_lo): the 16 bytes of its writer's participant
 // GUID (prefix, then entity id) as two big-endian numbers. The server drops a request whose id is not the

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "idl/wire_contract.hpp"
 #include "idl/wire_convert.hpp"
 #include "server/hosted.hpp"
 
@@ -296,7 +297,7 @@ void Server::announce(bool withdraw) {
   }
   rds_wire_Announcement a{};
   wire::copy_text(a.server_id, config_.server_id);
-  wire::copy_text(a.version, "rds-server 0.4 (RRS-I over DDS, rds-wire/1)");
+  wire::copy_text(a.version, "rds-server 0.4 (RRS-I over DDS, " + std::string(wire::kWireVersion) + ")");
   a.models._maximum = a.models._length = static_cast<uint32_t>(names.size());
   a.models._buffer = reinterpret_cast<char(*)[129]>(names.data());
   {

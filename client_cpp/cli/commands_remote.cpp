@@ -6,6 +6,7 @@
 
 #include "client_cpp/cli/commands.hpp"
 #include "client_cpp/cli/remote.hpp"
+#include "idl/wire_contract.hpp"
 #include "sim/core/input_text.hpp"
 
 namespace rds::cli {
@@ -88,7 +89,11 @@ std::unique_ptr<client::Client> connect_client(const RemoteArgs& a) {
 }
 
 client::ServerInfo find_server(client::Client& c, const RemoteArgs& a) {
-  if (auto s = c.wait_for_server(a.server, a.wait_s)) return *s;
+  if (auto s = c.wait_for_server(a.server, a.wait_s)) {
+    if (const std::string why = wire::other_wire(s->id, s->version); !why.empty())
+      throw std::runtime_error("--server " + a.server + ": " + why);
+    return *s;
+  }
   std::string seen;
   for (const client::ServerInfo& s : c.servers())
     seen += (seen.empty() ? "" : ", ") + s.id + " (" + std::to_string(s.sessions) + "/" +

@@ -276,7 +276,7 @@ std::optional<ServerInfo> Client::pick_server(const std::string& id) const {
   const ServerInfo* best = nullptr;
   for (const auto& [name, s] : impl_->alive) {
     const int free = s.capacity - s.sessions;
-    if (free <= 0) continue;
+    if (free <= 0 || !wire::other_wire(name, s.version).empty()) continue;  // (one it cannot talk to)
     if (!best || free > best->capacity - best->sessions ||
         (free == best->capacity - best->sessions && s.load < best->load))
       best = &s;
@@ -362,6 +362,8 @@ std::pair<Reply, std::unique_ptr<RemoteSession>> Client::open(const std::string&
         failed(RrsStatus::NoServer, server == "auto" ? "INITIALIZE: no server with free capacity discovered"
                                                      : "INITIALIZE: no server " + server + " discovered"),
         nullptr};
+  if (const std::string why = wire::other_wire(picked->id, picked->version); !why.empty())
+    return {failed(RrsStatus::NoServer, "INITIALIZE: " + why), nullptr};
   Call c;
   c.service = rds_wire_INITIALIZE;
   c.model_name = o.model_name;

@@ -251,7 +251,10 @@ std::optional<ServerSeen> Client::wait_for_server(const std::string& id, double 
   for (;;) {
     impl_->read_announcements();
     for (const auto& [name, s] : impl_->servers)
-      if ((id == "auto" ? s.sessions < s.capacity : name == id) && impl_->matched()) return s;
+      if ((id == "auto" ? s.sessions < s.capacity && wire::other_wire(name, s.version).empty()
+                        : name == id) &&
+          impl_->matched())
+        return s;
     if (Clock::now() >= until) return std::nullopt;
     impl_->announce->wait_for_unread_message(seconds(0.05));
   }

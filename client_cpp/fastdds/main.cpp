@@ -9,6 +9,7 @@
 
 #include "client_cpp/cli/cli_util.hpp"
 #include "client_cpp/fastdds/fast_client.hpp"
+#include "idl/wire_contract.hpp"
 #include "sim/core/input_text.hpp"
 #include "sim/rcs/program_json.hpp"
 #include "sim/session/run_trace.hpp"
@@ -160,6 +161,8 @@ void run_simulate(const Common& c, const SimulateArgs& a) {
     throw std::runtime_error("no server " + a.server + " discovered in " + format_text("%g s", c.wait_s) +
                              (seen.empty() ? " (none at all)" : " (seen: " + seen + ")"));
   }
+  if (const std::string why = wire::other_wire(server->id, server->version); !why.empty())
+    throw std::runtime_error(why);
   if (!client->wait_state_matched(c.wait_s))
     throw std::runtime_error("the state stream of server " + server->id + " did not match");
   // INITIALIZE with the model document as read (the server validates it as `rds model check` does) and the

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "idl/endpoints.hpp"
+#include "idl/wire_convert.hpp"
 #include "tests/cli/cli_run.hpp"
 #include "tests/server/server_fixture.hpp"
 #include "tests/server/test_pki.hpp"
@@ -69,6 +71,8 @@ TEST_F(FastDdsTest, TheServerIsDiscoveredByItsAnnouncement) {
   ASSERT_EQ(servers.size(), 1u) << r.out;
   EXPECT_EQ(servers[0]["id"], server_->id());
   EXPECT_EQ(servers[0]["pid"], server_->pid());
+  EXPECT_TRUE(wire::other_wire(server_->id(), servers[0]["version"].get<std::string>()).empty())
+      << servers[0]["version"];  // the layout this build speaks
   EXPECT_EQ(servers[0]["sessions"], 0);
   EXPECT_GT(servers[0]["capacity"].get<int>(), 0);
   const auto models = servers[0]["models"].get<std::vector<std::string>>();
@@ -120,6 +124,47 @@ TEST_F(FastDdsTest, AServerNotThereIsNamedWithTheServersThatAre) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("no server nosuch discovered"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(server_->id()), std::string::npos) << r.err;
+}
+
+// The announcement a server built from another idl/rds.idl sends (rds-wire/1), offering more free sessions
+// than the real one: no server behind it.
+struct OtherWireAnnouncement {
+  explicit OtherWireAnnouncement(int domain)
+      : participant(dds_create_participant(domain, nullptr, nullptr)),
+        topic(dds_create_topic(participant.get(), &rds_wire_Announcement_desc, wire::kAnnounceTopic, nullptr,
+                               nullptr)),
+        writer(dds_create_writer(participant.get(), topic.get(), wire::announce_qos().get(), nullptr)) {
+    rds_wire_Announcement a{};
+    wire::copy_text(a.server_id, "old-build");
+    wire::copy_text(a.version, "rds-server 0.3 (RRS-I over DDS, rds-wire/1)");
+    a.capacity = 1000;
+    a.job_workers = -1;
+    EXPECT_EQ(dds_write(writer.get(), &a), DDS_RETCODE_OK);
+  }
+  dds::Entity participant, topic, writer;
+};
+
+TEST_F(FastDdsTest, AServerOfAnotherWireLayoutIsNamedAndAutoPassesItBy) {
+  OtherWireAnnouncement old(domain_.domain());
+  ASSERT_GT(old.writer.get(), 0);
+  const std::string domain = " --domain " + std::to_string(domain_.domain()),
+                    run = " --wait 3 --model models/puma560.json --program models/programs/puma_corner.json";
+  const std::string why = "server old-build speaks \"rds-wire/1\"",
+                    ours = "this client " + std::string(wire::kWireVersion);
+  // Named: refused at once by both clients, with both layouts (not a time-out of an unanswered INITIALIZE).
+  for (const CliRun& r : {run_program(RDS_CLI, "simulate --server old-build" + domain + run),
+                          fastdds("simulate --server old-build" + run)}) {
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    std::printf("%s", r.err.c_str());
+    EXPECT_NE(r.err.find(why), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(ours), std::string::npos) << r.err;
+  }
+  // "auto": the server this client can talk to.
+  const CliRun cyclone = run_program(RDS_CLI, "simulate --server auto" + domain + run);
+  EXPECT_EQ(cyclone.exit_code, 0) << cyclone.err;
+  const CliRun fast = fastdds("simulate --server auto" + run);
+  ASSERT_EQ(fast.exit_code, 0) << fast.err;
+  EXPECT_EQ(fast.json()["server"], server_->id());
 }
 
 TEST_F(SecureFastDdsTest, AnAuthenticatedFastDdsClientRunsTheProgramAsInProcess) {
