@@ -37,14 +37,11 @@ inline constexpr std::string_view kWireVersion = "rds-wire/2";
 // "" when a server announcing `version` speaks kWireVersion; else why `server` cannot be used.
 inline std::string other_wire(const std::string& server, std::string_view version) {
   const size_t at = version.rfind("rds-wire/");
-  size_t end = at;
-  while (end < version.size() && version[end] != ')' && version[end] != ',' && version[end] != ' ') ++end;
   const std::string_view theirs =
-      at == std::string_view::npos ? "no rds-wire version" : version.substr(at, end - at);
+      at == std::string_view::npos ? "" : version.substr(at, version.find_first_of("), ", at) - at);
   if (theirs == kWireVersion) return "";
-  return "server " + server + " speaks " +
-         (at == std::string_view::npos ? std::string(theirs) : quoted_value(theirs)) + " (its version " +
-         quoted_value(version) + "), this client " + std::string(kWireVersion) +
+  return "server " + server + " speaks " + (theirs.empty() ? "no rds-wire version" : quoted_value(theirs)) +
+         " (its version " + quoted_value(version) + "), this client " + std::string(kWireVersion) +
          ": build both from the same idl/rds.idl";
 }
 

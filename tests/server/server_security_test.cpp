@@ -337,9 +337,8 @@ TEST_F(SecureServerTest, ThePacketsOfASecureRunCarryNoJointValueInClearAndThoseO
   const size_t in_secure = found_in(secure_bytes, secure_values),
                in_plain = found_in(plain_bytes, plain_values);
   std::printf(
-      "secure: %zu packets (%zu dropped), %zu bytes, %zu of %zu joint values in clear; plain: %zu packets "
-      "(%zu "
-      "dropped), %zu of %zu\n",
+      "secure: %zu packets (%zu dropped), %zu bytes, %zu of %zu joint values in clear; "
+      "plain: %zu packets (%zu dropped), %zu of %zu\n",
       secure_wire.packets(), secure_wire.drops(), secure_bytes.size(), in_secure, secure_values.size(),
       plain_wire.packets(), plain_wire.drops(), in_plain, plain_values.size());
   EXPECT_EQ(secure_wire.drops() + plain_wire.drops(), 0u) << "the capture missed packets";
