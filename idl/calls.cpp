@@ -3,6 +3,7 @@
 #include <array>
 
 #include "idl/wire_convert.hpp"
+#include "sim/core/input_text.hpp"
 
 namespace rds::wire {
 namespace {
@@ -305,6 +306,11 @@ Problem decode(const rds_wire_Request& w, Call& c) {
       c.file = u.job.file;
       c.offset = u.job.offset;
       c.length = u.job.length;
+      // Both are shown in listings, logs and a job's results and report (JSON, which takes only UTF-8).
+      if (!one_line_text(c.identity))
+        return FieldProblem{"identity", quoted_value(c.identity) + " is not one line of UTF-8 text"};
+      if (!one_line_text(c.job_name))
+        return FieldProblem{"name", quoted_value(c.job_name) + " is not one line of UTF-8 text"};
       return std::nullopt;
     case Args::None:
       return std::nullopt;

@@ -9,6 +9,7 @@
 #include <deque>
 
 #include "jobs/iso_report.hpp"
+#include "sim/core/input_text.hpp"
 
 namespace rds::jobs {
 
@@ -93,7 +94,14 @@ void JobRunner::work() {
   std::shared_ptr<Held> job;
   size_t condition = 0;
   while (next_condition(job, condition)) {
-    run_condition(*job, condition);
+    // An exception out of a run (a bug, or memory exhausted) fails its job with the cause: it must not end
+    // the server, and a job that ended it would end it again at each restart, until out of attempts.
+    try {
+      run_condition(*job, condition);
+    } catch (const std::exception& e) {
+      std::lock_guard lock(mutex_);
+      fail_held(*job, "condition " + std::to_string(condition + 1) + ": an internal error: " + e.what());
+    }
     std::unique_lock lock(mutex_);
     --job->running;
     if (job->running == 0 && !job->settling && (job->pending.empty() || job->abort)) settle(job, lock);
@@ -123,7 +131,12 @@ bool JobRunner::next_condition(std::shared_ptr<Held>& job, size_t& condition) {
     if (!claiming_) {
       claiming_ = true;
       lock.unlock();
-      const bool got = claim();
+      bool got = false;
+      try {  // (an exception leaves the job to its lease: it comes back, and fails once out of attempts)
+        got = claim();
+      } catch (const std::exception& e) {
+        note(std::string("job queue: claiming a job: an internal error: ") + e.what());
+      }
       lock.lock();
       claiming_ = false;
       if (got) {
@@ -144,6 +157,9 @@ bool JobRunner::claim() {
   if (!*claimed) return false;
   auto h = std::make_shared<Held>();
   h->claim = std::move(**claimed);
+  // Its name goes into messages, the log and its results (JSON: UTF-8 only). The wire takes one line of
+  // UTF-8 only, but a store may hold an older server's jobs.
+  h->claim.job.name = one_line(h->claim.job.name);
   const int64_t id = h->id();
   const std::string& worker = o_.worker_id;
   auto fail = [&](const std::string& why) {
@@ -201,27 +217,37 @@ void JobRunner::run_condition(Held& h, size_t k) {
   }
   std::lock_guard lock(mutex_);
   if (!put) {  // the store cannot take it (a full disk): the job fails with the reason
-    if (h.why == Abort::None) h.why = Abort::Failed, h.error = put.error(), h.abort = true;
+    fail_held(h, put.error());
   } else {  // no longer held: cancelled (perhaps through another server) or its lease lost
     if (h.why == Abort::None) h.why = Abort::Lost, h.abort = true;
   }
 }
 
+void JobRunner::fail_held(Held& h, const std::string& why) {
+  if (h.why == Abort::None) h.why = Abort::Failed, h.error = why, h.abort = true;
+}
+
 void JobRunner::settle(const std::shared_ptr<Held>& h, std::unique_lock<std::mutex>& lock) {
   // Still held meanwhile: its lease is renewed while the finish assembles a large job's results.
   h->settling = true;
-  const Abort why = h->why;
+  Abort why = h->why;
+  std::string error = h->error;
   lock.unlock();
   const std::string job = "job " + std::to_string(h->id());
   if (why == Abort::None) {
-    finish(*h);
-  } else if (why == Abort::Failed) {
-    note(job + " failed: " + h->error);
-    if (auto r = store_.finish(h->id(), o_.worker_id, h->error); !r) note(job + ": " + r.error());
+    try {  // (as a run's, an exception fails the job: it must not end the server)
+      finish(*h);
+    } catch (const std::exception& e) {
+      why = Abort::Failed, error = std::string("its results: an internal error: ") + e.what();
+    }
+  }
+  if (why == Abort::Failed) {
+    note(job + " failed: " + error);
+    if (auto r = store_.finish(h->id(), o_.worker_id, error); !r) note(job + ": " + r.error());
   } else if (why == Abort::Stop) {
     if (auto r = store_.release(h->id(), o_.worker_id); !r) note(job + ": " + r.error());
     note(job + " back in the queue (the server stops)");
-  } else {
+  } else if (why != Abort::None) {
     note(job + (why == Abort::Cancelled ? " cancelled" : " no longer held (cancelled, or its lease lost)"));
   }
   if (o_.changed) o_.changed(h->id());

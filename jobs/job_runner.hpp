@@ -64,6 +64,7 @@ class JobRunner {
   bool next_condition(std::shared_ptr<Held>& job, size_t& condition);
   bool claim();
   void run_condition(Held& job, size_t condition);
+  void fail_held(Held& job, const std::string& why);  // (with mutex_ held) the first cause is kept
   // The job's last condition is over, or it stopped (with `lock` on mutex_ held): finish, fail or release
   // it, then let it go.
   void settle(const std::shared_ptr<Held>& job, std::unique_lock<std::mutex>& lock);

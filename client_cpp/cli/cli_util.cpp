@@ -186,7 +186,8 @@ void print_json(const nlohmann::json& j) {
   if (const std::string bad = non_finite_field(j); !bad.empty())
     throw std::runtime_error("the result has a non-finite number at " + bad +
                              " (the inputs are beyond what double arithmetic can answer)");
-  std::cout << j.dump(2) << "\n";
+  // (A string that is not UTF-8, from an older server's store, prints as U+FFFD rather than end the command.)
+  std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
 }
 
 OutputFile::OutputFile(const std::string& path, const std::string& flag) : path_(path), flag_(flag) {

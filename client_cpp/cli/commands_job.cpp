@@ -190,8 +190,10 @@ void run_submit(const JobArgs& a) {
   auto spec = iso::self_contained_spec(a.spec);
   if (!spec) throw UsageError(spec.error());
   Queue q = open_queue(a);
-  const client::Reply r = checked(
-      q.queue->submit(*spec, std::filesystem::path(a.spec).filename().string(), a.priority), "JOB_SUBMIT");
+  // The job's name is the file's, as one line of UTF-8 (the server takes no other: a file name may be
+  // any bytes but '/').
+  const std::string name = one_line(std::filesystem::path(a.spec).filename().string(), 200);
+  const client::Reply r = checked(q.queue->submit(*spec, name, a.priority), "JOB_SUBMIT");
   const jobs::JobInfo j = r.jobs.front();
   if (!a.wait) {
     print_json(job_json(j, q.queue->server()));

@@ -26,11 +26,16 @@ Expected<std::string> read_text_file(const std::string& path, size_t max_bytes, 
 // a number (range checks say whether it is a sensible one).
 std::optional<double> parse_decimal(std::string_view text);
 
-// `text` with control characters escaped (\n, \t, \r, \xNN) and cut to max_bytes (with "…" after the
-// cut, on a UTF-8 character boundary): safe to put on one line of a message. A message is at most
-// kMaxMessageBytes (a 100 000-character key must not become a 100 000-character error line).
+// `text` with control characters escaped (\n, \t, \r, \xNN; C1 controls and the Unicode line and paragraph
+// separators as \uNNNN), each byte that is not part of a UTF-8 character as \xNN, and cut to max_bytes (with
+// "…" after the cut, on a character boundary): valid UTF-8, safe to put on one line of a message. A message
+// is at most kMaxMessageBytes (a 100 000-character key must not become a 100 000-character error line).
 inline constexpr size_t kMaxMessageBytes = 1000;
 std::string one_line(std::string_view text, size_t max_bytes = kMaxMessageBytes);
+
+// Whether `text` is valid UTF-8 without control characters or line separators: what a name shown in
+// listings, logs and reports (a job's, an identity) must be, so that one_line would leave it as it is.
+bool one_line_text(std::string_view text);
 
 // A file name of one folder that a client names (a server's model): 1..128 letters, digits, '-', '_', '.',
 // not starting with '.' (no path, no "..", no hidden file).

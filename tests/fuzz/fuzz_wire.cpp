@@ -6,7 +6,8 @@
 // session the input opened is terminated, every job it submitted cancelled and deleted.
 //
 // Findings besides crashes and sanitizer reports: a request without a reply (lost, or the server stalled),
-// a reply text with a line break, a GET_NEXT_STEP reply "ok" with a non-finite number, a server that dies.
+// a reply text that is not one line of UTF-8, a GET_NEXT_STEP reply "ok" with a non-finite number, a server
+// that dies.
 // RDS_FUZZ_DOMAIN picks the DDS domain (default 231); RDS_FUZZ_WRITE_SEEDS=DIR writes the seed corpus and
 // exits.
 #include <dds/ddsi/ddsi_serdata.h>
@@ -25,6 +26,7 @@
 #include "idl/endpoints.hpp"
 #include "idl/wire_convert.hpp"
 #include "server/server.hpp"
+#include "sim/core/input_text.hpp"
 #include "tests/fixtures/dds_loopback.hpp"
 #include "tests/fuzz/fuzz_check.hpp"
 #include "tests/fuzz/wire_records.hpp"
@@ -151,8 +153,9 @@ Harness& harness() {
 void check_reply(const wire::Reply& r) {
   note(std::string(wire::service_name(r.service)) + " " + std::to_string(static_cast<int>(r.status)) + " " +
        r.text);
-  if (r.text.find('\n') != std::string::npos)
-    finding("a reply text with a line break: " + r.text.substr(0, 300));
+  // Every message is one line (no forged second line in a client's log) of UTF-8 (a client may put it
+  // into JSON, or decode it strictly).
+  if (!one_line_text(r.text)) finding("a reply text that is not one line of UTF-8: " + one_line(r.text, 300));
   if (r.service == rds_wire_GET_NEXT_STEP && static_cast<int>(r.status) >= 0) {
     check_finite(r.step.q_act, "GET_NEXT_STEP's q_act");
     check_finite(r.step.q_cmd, "GET_NEXT_STEP's q_cmd");

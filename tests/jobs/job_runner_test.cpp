@@ -1,7 +1,8 @@
 // The job queue's workers in this process, on a real SQLite store: a job runs end to end into results.json,
 // the report and the traces; a job claimed again after its worker died resumes at the conditions not stored
 // (the stored one is kept, not run again); a cancelled job stops; a stopping runner gives its job back
-// without counting the attempt; a spec that no longer checks fails with its reason.
+// without counting the attempt; a spec that no longer checks fails with its reason; a name that is not UTF-8
+// and a stored result that is corrupt end neither the job's worker nor the process.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -180,6 +181,45 @@ TEST(JobRunner, ASpecThatNoLongerChecksFailsTheJobWithItsReason) {
   runner.stop();
   EXPECT_EQ(j.state, JobState::Failed);
   EXPECT_NE(j.error.find("old.json: /model: no model \"gone\" on this server"), std::string::npos) << j.error;
+}
+
+TEST(JobRunner, AJobNamedInBytesThatAreNotUtf8IsDoneUnderItsEscapedName) {
+  // Queued by an older server (the wire now takes one line of UTF-8 only): its results are JSON, which
+  // takes UTF-8 only. That ended the server with an uncaught exception, at each restart again.
+  const std::string dir = fresh_dir("name");
+  auto store = open_store(dir);
+  const int64_t id = *store->submit("ann", "bad\xc2\nname.json", spec_text("[100]"), 0, 1);
+  JobRunner runner(*store, options(1));
+  const JobInfo j = wait_over(*store, id);
+  runner.stop();
+  ASSERT_EQ(j.state, JobState::Done) << j.error;
+  const nlohmann::json r = nlohmann::json::parse((**store->read_file(id, "results.json", 0, 1 << 24)).data);
+  EXPECT_EQ(r["job"]["name"], "bad\\xc2\\nname.json");
+}
+
+TEST(JobRunner, ACorruptStoredResultFailsItsJobWithTheCauseAndTheWorkerGoesOn) {
+  StoreOptions so;
+  so.max_attempts = 3;
+  auto opened = open_sqlite_store(fresh_dir("corrupt"), so);
+  ASSERT_TRUE(opened.ok());
+  JobStore& store = **opened;
+  // A worker stored the job's one result and died before the finish; the result's number is a string (a
+  // damaged file, or another build's format).
+  const int64_t bad = submit(store, spec_text("[100]"));
+  ASSERT_TRUE(store.claim("dead", 0.2)->has_value());
+  const auto claimed = std::chrono::steady_clock::now();
+  ASSERT_TRUE(*store.put_result(bad, "dead", 0, R"({"run": {}, "simulated_s": "1.5"})", {}));
+  std::this_thread::sleep_until(claimed + std::chrono::milliseconds(300));
+  const int64_t good = submit(store, spec_text("[100]"));
+  std::vector<std::string> log;
+  JobRunner runner(store, options(1, &log));
+  const JobInfo jb = wait_over(store, bad), jg = wait_over(store, good);
+  runner.stop();
+  EXPECT_EQ(jb.state, JobState::Failed);
+  EXPECT_NE(jb.error.find("its results: an internal error: [json.exception.type_error.302]"),
+            std::string::npos)
+      << jb.error;
+  EXPECT_EQ(jg.state, JobState::Done) << jg.error;  // the same worker, after it
 }
 
 }  // namespace

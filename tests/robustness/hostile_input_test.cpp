@@ -51,6 +51,33 @@ TEST(InputText, OneLineEscapesAndCuts) {
   EXPECT_EQ(one_line("äää", 3), "ä…");  // never inside a UTF-8 character
 }
 
+TEST(InputText, OneLineIsValidUtf8WhateverTheBytes) {
+  // A byte that is not part of a UTF-8 character: a stray continuation, a cut sequence, an overlong form
+  // ("/" as C0 AF), a surrogate (ED A0 80), beyond U+10FFFF (F4 90 80 80), a lead byte never used (FF).
+  EXPECT_EQ(one_line("a\x80"
+                     "b"),
+            "a\\x80b");
+  EXPECT_EQ(one_line("fu\xc2"), "fu\\xc2");
+  EXPECT_EQ(one_line("\xc0\xaf"), "\\xc0\\xaf");
+  EXPECT_EQ(one_line("\xed\xa0\x80"), "\\xed\\xa0\\x80");
+  EXPECT_EQ(one_line("\xf4\x90\x80\x80"), "\\xf4\\x90\\x80\\x80");
+  EXPECT_EQ(one_line("\xff"), "\\xff");
+  // C1 controls (NEL breaks a line for some readers) and the Unicode line and paragraph separators.
+  EXPECT_EQ(one_line("a\u0085b\u2028c\u2029d\x7f"), "a\\u0085b\\u2028c\\u2029d\\x7f");
+  // What is one line of UTF-8 stays as it is: 2-, 3- and 4-byte characters.
+  const std::string fine = "Prüfung – Zelle 3 ✓ 𝜔_n";
+  EXPECT_EQ(one_line(fine), fine);
+  EXPECT_TRUE(one_line_text(fine));
+  const std::vector<std::string> bad = {"a\nb",         "tab\t",   "fu\xc2",  "\xc0\xaf",
+                                        "\xed\xa0\x80", "x\u0085", "x\u2028", std::string("nul\0", 4)};
+  for (const std::string& b : bad) EXPECT_FALSE(one_line_text(b)) << one_line(b);
+  // Escaped, every one of these is one line of UTF-8.
+  for (int b = 0; b < 256; ++b) {
+    const std::string one(1, static_cast<char>(b)), escaped = one_line(one);
+    EXPECT_TRUE(one_line_text(escaped)) << b;
+  }
+}
+
 TEST(InputText, FilesAreReadWithinTheirBudget) {
   EXPECT_EQ(read_text_file("/tmp", 100, "model file").error(), "/tmp: is a directory, not a model file");
   const auto start = std::chrono::steady_clock::now();

@@ -118,6 +118,15 @@ TEST_F(JobServerTest, AJobRunsEndToEndAndItsFilesComeBackInChunksByteForByte) {
   const client::Reply bad = ann.submit(spec("[100, 0]"), "bad.json");
   EXPECT_EQ(bad.status, RrsStatus::InvalidArgument);
   EXPECT_EQ(bad.text, "JOB_SUBMIT: bad.json: /conditions/speed_pct/1: must be in (0, 100] % (got 0)");
+  // A name or an identity that is not one line of UTF-8 (listings, logs and the results show them): refused
+  // as the request's fault, nothing queued.
+  const client::Reply named = ann.submit(spec("[100]"), "bad\xc2\nname.json");
+  EXPECT_EQ(named.status, RrsStatus::BadRequest);
+  EXPECT_EQ(named.text, R"(name: "bad\xc2\nname.json" is not one line of UTF-8 text)");
+  JobQueue forged(*c, server_->id(), "ann\nbob");
+  const client::Reply who = forged.submit(spec("[100]"), "line.json");
+  EXPECT_EQ(who.status, RrsStatus::BadRequest);
+  EXPECT_EQ(who.text, R"(identity: "ann\nbob" is not one line of UTF-8 text)");
   EXPECT_TRUE(ann.list(true).jobs.empty());
   auto watch = ann.watch();
   ASSERT_TRUE(watch->wait_matched(5));
