@@ -22,10 +22,15 @@ option(RDS_FUZZ "Build the libFuzzer harnesses (clang only)" OFF)
 # rds-fastdds, the client on eProsima Fast DDS (client_cpp/fastdds), and its interop test against rds-server.
 option(RDS_FASTDDS "Build the Fast DDS client (needs libfastrtps-dev and fastddsgen)" ON)
 
+# The compiler cache keys on paths relative to the source tree: every clone shares what one of them built (CI's
+# clean clone what a developer built before), but for the few files compiled with absolute paths
+# (tests/fixtures/build_paths.hpp). A debugger finds the sources relative to the build directory.
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
-  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(rds_ccache ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=true
+                 ${CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${rds_ccache})
+  set(CMAKE_C_COMPILER_LAUNCHER ${rds_ccache})
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Werror=return-type)
@@ -86,6 +91,12 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/rdsConfigVersion.cmake CO
 install(FILES ${PROJECT_BINARY_DIR}/rdsConfig.cmake ${PROJECT_BINARY_DIR}/rdsConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rds)
 
+# The source tree's path for the tests, harnesses and benchmarks, compiled into this one file (build_paths.hpp).
+if(RDS_BUILD_TESTS OR RDS_FUZZ OR RDS_BUILD_BENCH)
+  add_library(rds_build_paths STATIC tests/fixtures/build_paths.cpp)
+  target_include_directories(rds_build_paths PUBLIC ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(rds_build_paths PRIVATE RDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 if(RDS_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()

@@ -10,12 +10,13 @@
 
 #include "jobs/iso_batch.hpp"
 #include "sim/rcs/program_json.hpp"
+#include "tests/fixtures/build_paths.hpp"
 
 namespace {
 
 const rds::iso::Spec& spec() {
   static const rds::iso::Spec s = [] {
-    auto loaded = rds::iso::load_spec(RDS_SOURCE_DIR "/models/iso9283/puma560.json");
+    auto loaded = rds::iso::load_spec(rds::test::source_dir() + "/models/iso9283/puma560.json");
     if (!loaded) throw std::runtime_error(loaded.error());
     return *loaded;
   }();

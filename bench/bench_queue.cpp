@@ -18,6 +18,7 @@
 
 #include "client_cpp/client/job_queue.hpp"
 #include "jobs/iso_spec.hpp"
+#include "tests/fixtures/build_paths.hpp"
 
 namespace {
 
@@ -25,7 +26,7 @@ const char* kLoopback =
     "<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces><AllowMulticast>false</AllowMulticast>"
     "</General><Discovery><ParticipantIndex>auto</ParticipantIndex><LeaseDuration>2s</LeaseDuration>"
     "</Discovery><Tracing><Verbosity>severe</Verbosity></Tracing>";
-const std::string kSpec = RDS_SOURCE_DIR "/models/iso9283/puma560.json";
+const std::string kSpec = rds::test::source_dir() + "/models/iso9283/puma560.json";
 
 int domain() {
   const char* d = std::getenv("RDS_BENCH_DOMAIN");
@@ -74,7 +75,7 @@ void BM_queue_rds_server_2_workers(benchmark::State& state) {
   const std::string data = scratch("data");
   const pid_t server =
       spawn({RDS_SERVER, "--domain", std::to_string(domain()), "--server-id", "bench-queue", "--data", data,
-             "--job-workers", "2", "--log-level", "warn", "--models", RDS_SOURCE_DIR "/models"});
+             "--job-workers", "2", "--log-level", "warn", "--models", rds::test::source_dir() + "/models"});
   auto c = rds::client::Client::connect({domain(), 30});
   if (!c || !(*c)->wait_for_server("bench-queue", 20)) {
     kill(server, SIGKILL), wait_for(server);

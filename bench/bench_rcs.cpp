@@ -19,6 +19,7 @@
 #include "sim/rcs/lookahead_chain.hpp"
 #include "sim/rcs/profile.hpp"
 #include "sim/rcs/program_json.hpp"
+#include "tests/fixtures/build_paths.hpp"
 
 namespace rds::bench {
 namespace {
@@ -460,7 +461,7 @@ void plan_program_bench(benchmark::State& state, const Program& program) {
 }
 
 Program puma_corner(int depth) {
-  auto p = load_program(std::string(RDS_SOURCE_DIR) + "/models/programs/puma_corner.json", *scene().model);
+  auto p = load_program(rds::test::source_dir() + "/models/programs/puma_corner.json", *scene().model);
   if (!p) {
     std::fprintf(stderr, "%s\n", p.error().c_str());
     std::exit(2);

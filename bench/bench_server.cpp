@@ -35,9 +35,10 @@
 #include "sim/rcs/program_json.hpp"
 #include "sim/session/program_runner.hpp"
 #include "sim/session/session.hpp"
+#include "tests/fixtures/build_paths.hpp"
 
-#if !defined(RDS_SOURCE_DIR) || !defined(RDS_SERVER)
-#error "RDS_SOURCE_DIR and RDS_SERVER must be defined (bench/CMakeLists.txt)"
+#if !defined(RDS_SERVER)
+#error "RDS_SERVER must be defined (bench/CMakeLists.txt)"
 #endif
 
 namespace rds::bench {
@@ -357,11 +358,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   setenv("CYCLONEDDS_URI", kLoopbackConfig, 1);  // for this process and every child
-  auto model = rds::load_model_file(std::string(RDS_SOURCE_DIR) + "/models/puma560.json");
+  auto model = rds::load_model_file(rds::test::source_dir() + "/models/puma560.json");
   if (!model) return std::fprintf(stderr, "%s\n", model.error().c_str()), 2;
   rig.model = *model;
-  auto program =
-      rds::load_program(std::string(RDS_SOURCE_DIR) + "/models/programs/puma_corner.json", *rig.model);
+  auto program = rds::load_program(rds::test::source_dir() + "/models/programs/puma_corner.json", *rig.model);
   if (!program) return std::fprintf(stderr, "%s\n", program.error().c_str()), 2;
   rig.program = *program;
   std::printf(

@@ -13,6 +13,7 @@
 #include "sim/dynamics/backend.hpp"
 #include "sim/rcs/program_json.hpp"
 #include "sim/session/session.hpp"
+#include "tests/fixtures/build_paths.hpp"
 
 namespace rds::bench {
 namespace {
@@ -103,7 +104,7 @@ void bare_benchmark(benchmark::State& state, RobotFixture& f, const char* backen
 // distribution of single GET_NEXT_STEP calls goes into counters (µs).
 void program_benchmark(benchmark::State& state, const char* dynamics, double substep_max) {
   const RobotModelPtr& model = environment().model;
-  auto program = load_program(std::string(RDS_SOURCE_DIR) + "/models/programs/puma_corner.json", *model);
+  auto program = load_program(rds::test::source_dir() + "/models/programs/puma_corner.json", *model);
   if (!program || model->name.find("560") == std::string::npos) {
     state.SkipWithError("the program is for the Puma 560 (run without --model)");
     return;

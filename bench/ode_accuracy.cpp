@@ -10,6 +10,7 @@
 #include "sim/dynamics/ode_dynamics.hpp"
 #include "sim/dynamics/rnea.hpp"
 #include "sim/model/load_model.hpp"
+#include "tests/fixtures/build_paths.hpp"
 
 using namespace rds;
 
@@ -98,7 +99,7 @@ Result run(const RobotModel& base, Scenario s, const OdeOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string path = argc > 1 ? argv[1] : RDS_SOURCE_DIR "/models/puma560.json";
+  const std::string path = argc > 1 ? std::string(argv[1]) : rds::test::source_dir() + "/models/puma560.json";
   auto loaded = load_model_file(path);
   if (!loaded) {
     std::fprintf(stderr, "error: %s\n", loaded.error().c_str());

@@ -1,6 +1,6 @@
 #pragma once
 // Shared set-up of the Google Benchmark binaries (STYLE.md §9, after Pinocchio's model-fixture.hpp).
-// - The model loads once: --model=PATH, else $RDS_MODEL, else ${RDS_SOURCE_DIR}/models/puma560.json.
+// - The model loads once: --model=PATH, else $RDS_MODEL, else <source tree>/models/puma560.json.
 // - Its MuJoCo twins (mujoco_arm.hpp, Euler and RK4) compile once. rds and MuJoCo are checked first to
 //   compute the same numbers; above kEquivalenceTol the binary aborts, so every ratio is like for like.
 // - RobotFixture rebuilds DynamicsData, mjData and a random state (fixed seed) in SetUp.
@@ -28,10 +28,7 @@
 #include "sim/dynamics/dynamics_data.hpp"
 #include "sim/dynamics/rnea.hpp"
 #include "sim/model/load_model.hpp"
-
-#ifndef RDS_SOURCE_DIR
-#error "RDS_SOURCE_DIR must be defined (bench/CMakeLists.txt)"
-#endif
+#include "tests/fixtures/build_paths.hpp"
 
 #define RDS_BENCH_NOINLINE __attribute__((noinline))
 
@@ -61,7 +58,7 @@ inline Environment& environment() {
 // Removes --model=PATH from argv (before benchmark::Initialize sees it), loads the model and its twins.
 inline void load_environment(int& argc, char** argv) {
   Environment& env = environment();
-  env.model_path = std::string(RDS_SOURCE_DIR) + "/models/puma560.json";
+  env.model_path = rds::test::source_dir() + "/models/puma560.json";
   if (const char* from_env = std::getenv("RDS_MODEL"); from_env && *from_env) env.model_path = from_env;
   int kept = 1;
   for (int k = 1; k < argc; ++k) {

@@ -1,4 +1,5 @@
 #include "bench/server_rig.hpp"
+#include "tests/fixtures/build_paths.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -12,8 +13,8 @@
 #include <fstream>
 #include <thread>
 
-#if !defined(RDS_SOURCE_DIR) || !defined(RDS_SERVER)
-#error "RDS_SOURCE_DIR and RDS_SERVER must be defined (bench/CMakeLists.txt)"
+#if !defined(RDS_SERVER)
+#error "RDS_SERVER must be defined (bench/CMakeLists.txt)"
 #endif
 
 namespace rds::bench {
@@ -110,8 +111,8 @@ bool claim_domain() {
 bool server_up(benchmark::State& state) {
   if (!rig.client && rig.failure.empty()) {
     rig.server = spawn({RDS_SERVER, "--domain", std::to_string(rig.domain), "--server-id", kServerId,
-                        "--models", std::string(RDS_SOURCE_DIR) + "/models", "--log-level", "warn",
-                        "--load-log", "0", "--capacity", "5000"});
+                        "--models", rds::test::source_dir() + "/models", "--log-level", "warn", "--load-log",
+                        "0", "--capacity", "5000"});
     auto c = client::Client::connect({rig.domain, 60.0});
     if (!c.ok())
       rig.failure = c.error();

@@ -25,6 +25,7 @@
 #include "idl/endpoints.hpp"
 #include "sim/model/load_model.hpp"
 #include "sim/rcs/program_json.hpp"
+#include "tests/fixtures/build_paths.hpp"
 
 namespace rds::bench {
 namespace {
@@ -150,13 +151,13 @@ int main(int argc, char** argv) {
   }
   setenv("CYCLONEDDS_URI", kLoopbackConfig, 0);
   if (!claim_domain()) return std::fprintf(stderr, "rds_soak: no free DDS domain\n"), 1;
-  rig.model = load_model_file(std::string(RDS_SOURCE_DIR) + "/models/puma560.json").value();
+  rig.model = load_model_file(rds::test::source_dir() + "/models/puma560.json").value();
   rig.program =
-      load_program(std::string(RDS_SOURCE_DIR) + "/models/programs/puma_corner.json", *rig.model).value();
+      load_program(rds::test::source_dir() + "/models/programs/puma_corner.json", *rig.model).value();
   mkdir(out.c_str(), 0755);
   rig.server =
       spawn({RDS_SERVER, "--domain", std::to_string(rig.domain), "--server-id", kServerId, "--models",
-             std::string(RDS_SOURCE_DIR) + "/models", "--log-level", "warn", "--load-log", "0"});
+             rds::test::source_dir() + "/models", "--log-level", "warn", "--load-log", "0"});
   const auto t0 = Clock::now();
   std::atomic<long> cycles{0}, lost{0};
   std::vector<std::string> failures(8);

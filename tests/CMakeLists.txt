@@ -1,13 +1,23 @@
 include(GoogleTest)
 
+# The programs the tests run, their paths compiled into this one file (fixtures/build_paths.hpp).
+add_library(rds_test_programs STATIC fixtures/test_programs.cpp)
+target_link_libraries(rds_test_programs PUBLIC rds_build_paths)
+target_compile_definitions(rds_test_programs PRIVATE RDS_CLI="$<TARGET_FILE:rds>"
+                                                     RDS_SERVER="$<TARGET_FILE:rds-server>"
+                                                     RDS_TEST_CLIENT="$<TARGET_FILE:rds_test_client>"
+                                                     RDS_SECURE_PROBE="$<TARGET_FILE:rds_secure_probe>")
+if(RDS_FASTDDS)
+  target_compile_definitions(rds_test_programs PRIVATE RDS_FASTDDS="$<TARGET_FILE:rds-fastdds>")
+else()
+  target_compile_definitions(rds_test_programs PRIVATE RDS_FASTDDS="")
+endif()
+
 # One test binary per layer (fewer links under the sanitizers); every TEST is its own CTest entry.
 function(rds_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE RDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             RDS_CLI="$<TARGET_FILE:rds>"
-                                             RDS_SERVER="$<TARGET_FILE:rds-server>")
+  target_link_libraries(${name} PRIVATE ${T_LIBS} rds_test_programs GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
@@ -46,13 +56,10 @@ target_link_libraries(rds_test_client PRIVATE rds_client)
 rds_test(rds_server_tests SOURCES server/server_session_test.cpp server/server_services_test.cpp
          server/server_robustness_test.cpp server/server_load_test.cpp server/server_faults_test.cpp
          LIBS rds_client nlohmann_json::nlohmann_json)
-target_compile_definitions(rds_server_tests PRIVATE RDS_TEST_CLIENT="$<TARGET_FILE:rds_test_client>")
 add_dependencies(rds_server_tests rds-server rds_test_client)
 add_executable(rds_secure_probe server/secure_probe_main.cpp)
 target_link_libraries(rds_secure_probe PRIVATE rds_client)
 rds_test(rds_server_security_tests SOURCES server/server_security_test.cpp LIBS rds_client)
-target_compile_definitions(rds_server_security_tests PRIVATE RDS_SECURE_PROBE="$<TARGET_FILE:rds_secure_probe>"
-                                                              RDS_CLI="$<TARGET_FILE:rds>")
 add_dependencies(rds_server_security_tests rds-server rds rds_secure_probe)
 rds_test(rds_server_parts_tests SOURCES server/server_parts_test.cpp LIBS rds_server_core)
 rds_test(rds_server_jobs_tests SOURCES server/server_jobs_test.cpp LIBS rds_client rds_jobs SQLite::SQLite3
@@ -60,7 +67,6 @@ rds_test(rds_server_jobs_tests SOURCES server/server_jobs_test.cpp LIBS rds_clie
 add_dependencies(rds_server_jobs_tests rds-server)
 if(RDS_FASTDDS)
   rds_test(rds_server_fastdds_tests SOURCES server/server_fastdds_test.cpp LIBS rds_client nlohmann_json::nlohmann_json)
-  target_compile_definitions(rds_server_fastdds_tests PRIVATE RDS_FASTDDS="$<TARGET_FILE:rds-fastdds>")
   add_dependencies(rds_server_fastdds_tests rds-server rds rds-fastdds)
 endif()
 

@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/fixtures/build_paths.hpp"
+
 namespace {
 
 struct CliRun {
@@ -34,7 +36,8 @@ inline CliRun run_program(const std::string& program, const std::string& args) {
   const std::string stem =
       ::testing::TempDir() + "/rds_cli_" + std::to_string(getpid()) + "_" + std::to_string(++calls);
   const std::string out = stem + ".out", err = stem + ".err";
-  const std::string cmd = "cd " RDS_SOURCE_DIR " && " + program + " " + args + " >" + out + " 2>" + err;
+  const std::string cmd =
+      "cd " + rds::test::source_dir() + " && " + program + " " + args + " >" + out + " 2>" + err;
   const int status = std::system(cmd.c_str());
   CliRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
   std::remove(out.c_str());
@@ -43,7 +46,7 @@ inline CliRun run_program(const std::string& program, const std::string& args) {
 }
 
 inline CliRun rds(const std::string& args) {
-  return run_program(RDS_CLI, args);
+  return run_program(rds::test::programs().cli, args);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "cli_run.hpp"
+#include "tests/fixtures/build_paths.hpp"
 
 namespace {
 
@@ -29,7 +30,7 @@ TEST(Cli, ModelCheck) {
 TEST(Cli, ModelCheckBadFileExits2WithPointer) {
   const std::string path = ::testing::TempDir() + "/bad_model_" + std::to_string(getpid()) + ".json";
   {
-    std::ifstream in(RDS_SOURCE_DIR "/models/planar2.json");
+    std::ifstream in(rds::test::source_dir() + "/models/planar2.json");
     auto j = nlohmann::json::parse(in);
     j["joints"][1]["link"]["mass_kg"] = -3;
     std::ofstream(path) << j.dump();
@@ -216,7 +217,7 @@ TEST(Cli, DesignFromTheCommandLineAndFromModelGains) {
   // Gains in the model file win over its design choices, and are analysed, not redesigned.
   const std::string path = ::testing::TempDir() + "/gains_" + std::to_string(getpid()) + ".json";
   {
-    std::ifstream in(RDS_SOURCE_DIR "/models/puma560.json");
+    std::ifstream in(rds::test::source_dir() + "/models/puma560.json");
     auto j = nlohmann::json::parse(in);
     j["joints"][1]["control"] = {
         {"n_T", 10},

@@ -9,6 +9,7 @@
 
 #include "../fixtures/temp_dir.hpp"
 #include "cli_run.hpp"
+#include "tests/fixtures/build_paths.hpp"
 
 namespace {
 
@@ -104,7 +105,7 @@ TEST(Iso9283Cli, PlanPrintsTheCubePlanePosesAndPathsAndWritesThemAsPrograms) {
 TEST(Iso9283Cli, ABadSpecExits2NamingItsPointer) {
   const std::string dir = rds::test::fresh_dir("iso_bad");
   write(dir + "/spec.json",
-        R"({"format": "rds-iso9283/1", "model": ")" RDS_SOURCE_DIR R"(/models/puma560.json",
+        R"({"format": "rds-iso9283/1", "model": ")" + rds::test::source_dir() + R"(/models/puma560.json",
       "rated": {"vel_cp": 0.3}, "tests": ["line"], "conditions": {"load_pct": [100, 150]}})");
   const CliRun r = rds("iso9283 --spec " + dir + "/spec.json --out " + dir + "/out");
   EXPECT_EQ(r.exit_code, 2);
@@ -119,8 +120,8 @@ TEST(Iso9283Cli, ABadSpecExits2NamingItsPointer) {
 TEST(Iso9283Cli, ARunWritesResultsTracesProgramsAndAReportChromiumRenders) {
   const std::string dir = rds::test::fresh_dir("iso_run");
   write(dir + "/spec.json",
-        R"({"format": "rds-iso9283/1", "name": "cli test", "model": ")" RDS_SOURCE_DIR
-        R"(/models/puma560.json", "tool": {"load": {"mass_kg": 2.5, "com_m": [0, 0, 0.05]}},
+        R"({"format": "rds-iso9283/1", "name": "cli test", "model": ")" + rds::test::source_dir() +
+            R"(/models/puma560.json", "tool": {"load": {"mass_kg": 2.5, "com_m": [0, 0, 0.05]}},
       "rated": {"vel_cp": 0.3}, "tests": ["composite", "poses"],
       "conditions": {"speed_pct": [100], "load_pct": [100], "planner": ["smooth", "ramp"], "flyby": ["dis"]}})");
   const CliRun r = rds("iso9283 --spec " + dir + "/spec.json --out " + dir + "/out --jobs 2");

@@ -6,13 +6,14 @@
 #include "sim/model/load_model.hpp"
 #include "sim/rcs/interpolator.hpp"
 #include "sim/rcs/program_json.hpp"
+#include "tests/fixtures/build_paths.hpp"
 #include "tests/fuzz/fuzz_check.hpp"
 
 namespace rds::fuzz {
 namespace {
 
 RobotModelPtr shipped(const char* file) {
-  auto m = load_model_file(std::string(RDS_SOURCE_DIR) + "/models/" + file);
+  auto m = load_model_file(rds::test::source_dir() + "/models/" + file);
   if (!m) finding("cannot load the shipped model: " + m.error());
   return m.value();
 }

@@ -5,12 +5,13 @@
 #include <cstdint>
 
 #include "jobs/job_runner.hpp"
+#include "tests/fixtures/build_paths.hpp"
 #include "tests/fuzz/fuzz_check.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace rds;
   auto checked = jobs::check_spec(std::string(fuzz::text_of(data, size)), "fuzz_spec.json",
-                                  std::string(RDS_SOURCE_DIR) + "/models");
+                                  rds::test::source_dir() + "/models");
   if (!checked) {
     fuzz::check_refusal(checked.error(), "fuzz_spec.json");
     return 0;

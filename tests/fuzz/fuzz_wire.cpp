@@ -27,6 +27,7 @@
 #include "idl/wire_convert.hpp"
 #include "server/server.hpp"
 #include "sim/core/input_text.hpp"
+#include "tests/fixtures/build_paths.hpp"
 #include "tests/fixtures/dds_loopback.hpp"
 #include "tests/fuzz/fuzz_check.hpp"
 #include "tests/fuzz/wire_records.hpp"
@@ -75,7 +76,7 @@ Harness::Harness() {
   config.domain_id = domain_id();
   config.server_id = kServerId;
   config.threads = 2;
-  config.models_dir = std::string(RDS_SOURCE_DIR) + "/models";
+  config.models_dir = rds::test::source_dir() + "/models";
   config.data_dir = dir;
   config.job_workers = 0;  // the queue takes jobs; none run (the spec harness covers checking them)
   config.load_log_s = 0;

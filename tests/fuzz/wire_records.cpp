@@ -8,6 +8,7 @@
 
 #include "idl/calls.hpp"
 #include "sim/core/input_text.hpp"
+#include "tests/fixtures/build_paths.hpp"
 
 namespace rds::fuzz {
 
@@ -99,7 +100,7 @@ std::map<std::string, std::vector<Call>> scenarios() {
                     service(rds_wire_FINISH_PROGRAM),
                     service(rds_wire_GET_NEXT_STEP)};
   Call json = initialize("");
-  std::ifstream planar(std::string(RDS_SOURCE_DIR) + "/models/puma560.json");
+  std::ifstream planar(rds::test::source_dir() + "/models/puma560.json");
   json.model_json.assign(std::istreambuf_iterator<char>(planar), {});
   Call fk = with_joints(rds_wire_GET_FORWARD_KINEMATIC, q1);
   Call ik = service(rds_wire_GET_INVERSE_KINEMATIC);

@@ -10,12 +10,13 @@
 #include "sim/model/load_model.hpp"
 #include "sim/rcs/interpolator.hpp"
 #include "sim/rcs/program_json.hpp"
+#include "tests/fixtures/build_paths.hpp"
 
 namespace rds::iso {
 namespace {
 
 RobotModelPtr load(const char* name) {
-  auto m = load_model_file(std::string(RDS_SOURCE_DIR) + "/models/" + name + ".json");
+  auto m = load_model_file(rds::test::source_dir() + "/models/" + name + ".json");
   EXPECT_TRUE(m.ok()) << m.error();
   return *m;
 }

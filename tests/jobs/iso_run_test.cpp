@@ -9,11 +9,12 @@
 #include "jobs/iso_report.hpp"
 #include "sim/kinematics/forward_kinematics.hpp"
 #include "sim/kinematics/inverse_kinematics.hpp"
+#include "tests/fixtures/build_paths.hpp"
 
 namespace rds::iso {
 namespace {
 
-const std::string kModels = std::string(RDS_SOURCE_DIR) + "/models";
+const std::string kModels = rds::test::source_dir() + "/models";
 
 Expected<Spec> spec_from(const std::string& text) {
   return parse_spec(text, "spec.json", kModels);

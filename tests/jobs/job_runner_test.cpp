@@ -12,12 +12,13 @@
 
 #include "jobs/iso_report.hpp"
 #include "jobs/job_runner.hpp"
+#include "tests/fixtures/build_paths.hpp"
 #include "tests/fixtures/temp_dir.hpp"
 
 namespace rds::jobs {
 namespace {
 
-const std::string kModels = std::string(RDS_SOURCE_DIR) + "/models";
+const std::string kModels = rds::test::source_dir() + "/models";
 
 std::string fresh_dir(const std::string& name) {
   return test::fresh_dir("runner_" + name);

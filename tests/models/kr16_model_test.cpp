@@ -12,11 +12,12 @@
 #include "sim/kinematics/inverse_kinematics.hpp"
 #include "sim/model/load_model.hpp"
 #include "sim/model/validate_inertia.hpp"
+#include "tests/fixtures/build_paths.hpp"
 
 namespace rds {
 namespace {
 
-const std::string kModelPath = std::string(RDS_SOURCE_DIR) + "/models/kr16.json";
+const std::string kModelPath = rds::test::source_dir() + "/models/kr16.json";
 
 RobotModelPtr load_kr16() {
   const Expected<RobotModelPtr> m = load_model_file(kModelPath);

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/fixtures/build_paths.hpp"
 #include "tests/mutation/json_mutator.hpp"
 
 namespace {
@@ -89,7 +90,7 @@ std::string escaped(const std::string& s) {  // one TSV field
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string out, source = RDS_SOURCE_DIR;
+  std::string out, source = rds::test::source_dir();
   uint64_t count = 0, seed = 20240601;
   bool have_count = false;
   for (int i = 1; i < argc; ++i) {

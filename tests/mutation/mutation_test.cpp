@@ -55,6 +55,7 @@
 #include <thread>
 #include <vector>
 
+#include "tests/fixtures/build_paths.hpp"
 #include "tests/mutation/json_mutator.hpp"
 
 extern char** environ;
@@ -184,8 +185,8 @@ const char* violation_name(Violation v) {
 }
 
 // ---- small helpers ----
-const std::string kSource = RDS_SOURCE_DIR;
-const std::string kCli = RDS_CLI;
+const std::string kSource = rds::test::source_dir();
+const std::string kCli = rds::test::programs().cli;
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -6,6 +6,7 @@
 
 #include "sim/rcs/blend.hpp"
 #include "sim/rcs/program_json.hpp"
+#include "tests/fixtures/build_paths.hpp"
 #include "tests/rcs/rcs_fixture.hpp"
 
 namespace rds {
@@ -163,7 +164,7 @@ TEST_F(FlybyTest, TheShippedProgramsAreFasterWithFlyByThanWithExactStops) {
   for (const auto& [model_file, program_file] :
        {std::pair{"puma560.json", "puma_corner.json"}, std::pair{"kr16.json", "kr16_pick_place.json"}}) {
     const RobotModelPtr model = test::load(model_file);
-    auto program = load_program(std::string(RDS_SOURCE_DIR) + "/models/programs/" + program_file, *model);
+    auto program = load_program(rds::test::source_dir() + "/models/programs/" + program_file, *model);
     ASSERT_TRUE(program.ok()) << program.error();
     const PlanResult flyby = plan_program(model, *program);
     ASSERT_TRUE(flyby.ok);

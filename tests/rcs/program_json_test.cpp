@@ -11,6 +11,7 @@
 #include "sim/core/pose.hpp"
 #include "sim/kinematics/forward_kinematics.hpp"
 #include "sim/kinematics/inverse_kinematics.hpp"
+#include "tests/fixtures/build_paths.hpp"
 #include "tests/fixtures/sample_robots.hpp"
 
 namespace rds {
@@ -70,8 +71,7 @@ TEST_F(ProgramJson, ReadsEveryFieldInSiUnits) {
 }
 
 TEST_F(ProgramJson, ShippedExamplesLoad) {
-  for (const auto& f :
-       std::filesystem::directory_iterator(std::string(RDS_SOURCE_DIR) + "/models/programs")) {
+  for (const auto& f : std::filesystem::directory_iterator(rds::test::source_dir() + "/models/programs")) {
     const std::string name = f.path().filename().string();
     const RobotModelPtr model = test::load(name.rfind("kr16", 0) == 0 ? "kr16.json" : "puma560.json");
     const auto p = load_program(f.path().string(), *model);

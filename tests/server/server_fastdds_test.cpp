@@ -9,6 +9,7 @@
 #include "idl/endpoints.hpp"
 #include "idl/wire_convert.hpp"
 #include "tests/cli/cli_run.hpp"
+#include "tests/fixtures/build_paths.hpp"
 #include "tests/server/server_fixture.hpp"
 #include "tests/server/test_pki.hpp"
 
@@ -16,7 +17,7 @@ namespace rds {
 namespace {
 
 std::string source(const std::string& rel) {
-  return std::string(RDS_SOURCE_DIR) + "/" + rel;
+  return rds::test::source_dir() + "/" + rel;
 }
 
 class FastDdsTest : public ::testing::Test {
@@ -31,13 +32,14 @@ class FastDdsTest : public ::testing::Test {
     std::filesystem::remove_all(dir_);
   }
   CliRun fastdds(const std::string& args) const {
-    return run_program(RDS_FASTDDS, args + " --domain " + std::to_string(domain_.domain()));
+    return run_program(rds::test::programs().fastdds, args + " --domain " + std::to_string(domain_.domain()));
   }
   // The in-process trace of the program: `rds simulate` with no server.
   std::string local_trace(const std::string& program) const {
     const std::string csv = dir_ + "/local.csv";
     const CliRun r =
-        run_program(RDS_CLI, "simulate --model models/puma560.json --program " + program + " --out " + csv);
+        run_program(rds::test::programs().cli,
+                    "simulate --model models/puma560.json --program " + program + " --out " + csv);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return slurp(csv);
   }
@@ -112,7 +114,8 @@ TEST_F(FastDdsTest, AProgramStreamedByTheServerReachesTheFastDdsReaderWhole) {
   EXPECT_EQ(j["state_missing"], 0);
   const std::string local = local_trace(program);
   EXPECT_EQ(slurp(dir_ + "/state.csv"), local) << "the streamed steps differ from the in-process run";
-  const CliRun here = run_program(RDS_CLI, "simulate --model models/puma560.json --program " + program);
+  const CliRun here =
+      run_program(rds::test::programs().cli, "simulate --model models/puma560.json --program " + program);
   ASSERT_EQ(here.exit_code, 0) << here.err;
   EXPECT_EQ(j["cycle_time_s"], here.json()["cycle_time_s"]);
 }
@@ -152,15 +155,16 @@ TEST_F(FastDdsTest, AServerOfAnotherWireLayoutIsNamedAndAutoPassesItBy) {
   const std::string why = "server old-build speaks \"rds-wire/1\"",
                     ours = "this client " + std::string(wire::kWireVersion);
   // Named: refused at once by both clients, with both layouts (not a time-out of an unanswered INITIALIZE).
-  for (const CliRun& r : {run_program(RDS_CLI, "simulate --server old-build" + domain + run),
-                          fastdds("simulate --server old-build" + run)}) {
+  for (const CliRun& r :
+       {run_program(rds::test::programs().cli, "simulate --server old-build" + domain + run),
+        fastdds("simulate --server old-build" + run)}) {
     EXPECT_EQ(r.exit_code, 1) << r.out;
     std::printf("%s", r.err.c_str());
     EXPECT_NE(r.err.find(why), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(ours), std::string::npos) << r.err;
   }
   // "auto": the server this client can talk to.
-  const CliRun cyclone = run_program(RDS_CLI, "simulate --server auto" + domain + run);
+  const CliRun cyclone = run_program(rds::test::programs().cli, "simulate --server auto" + domain + run);
   EXPECT_EQ(cyclone.exit_code, 0) << cyclone.err;
   const CliRun fast = fastdds("simulate --server auto" + run);
   ASSERT_EQ(fast.exit_code, 0) << fast.err;

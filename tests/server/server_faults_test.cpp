@@ -10,6 +10,7 @@
 #include "idl/endpoints.hpp"
 #include "sim/model/load_model.hpp"
 #include "sim/rcs/program_json.hpp"
+#include "tests/fixtures/build_paths.hpp"
 #include "tests/server/server_fixture.hpp"
 
 namespace rds {
@@ -25,7 +26,7 @@ VecX home() {
   return test::puma_start();
 }
 std::string source(const std::string& file) {
-  return std::string(RDS_SOURCE_DIR) + "/" + file;
+  return rds::test::source_dir() + "/" + file;
 }
 double rss_mib(pid_t pid) {
   return test::rss_bytes(pid) / (1 << 20);
@@ -180,8 +181,8 @@ TEST_F(ServerTest, AClientKilledInTheMiddleOfItsCallsLosesItsSessionsAndTheOther
   auto [r, mine] = client_->open(server_->id(), model("puma560", DynamicsBackend::None));
   ASSERT_TRUE(mine);
   ASSERT_EQ(mine->set_initial_position(home()).status, RrsStatus::Ok);
-  const pid_t child =
-      test::spawn({RDS_TEST_CLIENT, std::to_string(domain_.domain()), server_->id(), "3", "busy"});
+  const pid_t child = test::spawn(
+      {rds::test::programs().test_client, std::to_string(domain_.domain()), server_->id(), "3", "busy"});
   const auto t0 = Clock::now();
   while (steps_of_others(*client_, server_->id()) < 200 && since(t0) < 30)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));

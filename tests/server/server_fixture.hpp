@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "client_cpp/client/client.hpp"
+#include "tests/fixtures/build_paths.hpp"
 #include "tests/fixtures/dds_loopback.hpp"
 
 namespace rds::test {
@@ -88,13 +89,13 @@ inline pid_t spawn(std::vector<std::string> args) {
 class ServerProcess {
  public:
   ServerProcess(int domain, const std::string& id, std::vector<std::string> extra = {}) : id_(id) {
-    std::vector<std::string> args = {RDS_SERVER,
+    std::vector<std::string> args = {rds::test::programs().server,
                                      "--domain",
                                      std::to_string(domain),
                                      "--server-id",
                                      id,
                                      "--models",
-                                     std::string(RDS_SOURCE_DIR) + "/models",
+                                     rds::test::source_dir() + "/models",
                                      "--log-level",
                                      "warn"};
     args.insert(args.end(), extra.begin(), extra.end());

@@ -19,6 +19,7 @@
 #include "sim/model/load_model.hpp"
 #include "sim/rcs/program_json.hpp"
 #include "sim/session/program_runner.hpp"
+#include "tests/fixtures/build_paths.hpp"
 #include "tests/fixtures/temp_dir.hpp"
 #include "tests/fixtures/tmpfs.hpp"
 #include "tests/server/server_fixture.hpp"
@@ -307,9 +308,8 @@ TEST_F(JobServerTest, JobWorkersStartNoConditionWhileInteractiveSessionsKeepTheS
   auto c = connect();
   // One session streaming as fast as it can keeps the one session worker busy (load 1); a stream that ends
   // is started again at once.
-  const RobotModelPtr m = load_model_file(std::string(RDS_SOURCE_DIR) + "/models/puma560.json").value();
-  const Program p =
-      load_program(std::string(RDS_SOURCE_DIR) + "/models/programs/puma_corner.json", *m).value();
+  const RobotModelPtr m = load_model_file(rds::test::source_dir() + "/models/puma560.json").value();
+  const Program p = load_program(rds::test::source_dir() + "/models/programs/puma_corner.json", *m).value();
   client::Client::Open o;
   o.model_name = "puma560";
   o.options.planner = p.settings;
@@ -340,7 +340,7 @@ TEST_F(JobServerTest, JobWorkersStartNoConditionWhileInteractiveSessionsKeepTheS
 
 // rds-server's exit code and its stderr.
 std::pair<int, std::string> run_server(const std::string& args) {
-  const std::string cmd = std::string(RDS_SERVER) + " " + args + " 2>&1";
+  const std::string cmd = rds::test::programs().server + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[512];

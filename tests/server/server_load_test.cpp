@@ -12,6 +12,7 @@
 
 #include "sim/model/load_model.hpp"
 #include "sim/rcs/program_json.hpp"
+#include "tests/fixtures/build_paths.hpp"
 #include "tests/server/server_fixture.hpp"
 
 namespace rds {
@@ -39,8 +40,8 @@ using LoadTest = test::ServerTest;
 using client::Reply;
 
 TEST_F(LoadTest, SixteenClientsWithFourSessionsEachAllGetTheirOwnRun) {
-  const RobotModelPtr m = load_model_file(std::string(RDS_SOURCE_DIR) + "/models/puma560.json").value();
-  Program p = load_program(std::string(RDS_SOURCE_DIR) + "/models/programs/puma_corner.json", *m).value();
+  const RobotModelPtr m = load_model_file(rds::test::source_dir() + "/models/puma560.json").value();
+  Program p = load_program(rds::test::source_dir() + "/models/programs/puma_corner.json", *m).value();
   p.motions.resize(3);  // PTP, LIN, LIN with fly-by: a short program with every kind of step
   const Reference want[2] = {local_run(m, p, DynamicsBackend::None), local_run(m, p, DynamicsBackend::Ode)};
   constexpr int kClients = 16, kSessions = 4;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "idl/endpoints.hpp"
+#include "tests/fixtures/build_paths.hpp"
 #include "tests/server/server_fixture.hpp"
 
 namespace rds {
@@ -162,7 +163,8 @@ int sessions_of_others(client::Client& c, const std::string& server) {
 }
 
 TEST_F(ServerTest, AKilledClientsSessionsAreReclaimed) {
-  const pid_t child = test::spawn({RDS_TEST_CLIENT, std::to_string(domain_.domain()), server_->id(), "3"});
+  const pid_t child =
+      test::spawn({rds::test::programs().test_client, std::to_string(domain_.domain()), server_->id(), "3"});
   const auto t0 = Clock::now();
   while (sessions_of_others(*client_, server_->id()) < 3 && since(t0) < 20)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));

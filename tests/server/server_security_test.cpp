@@ -21,6 +21,7 @@
 #include "client_cpp/client/job_queue.hpp"
 #include "sim/model/load_model.hpp"
 #include "sim/rcs/program_json.hpp"
+#include "tests/fixtures/build_paths.hpp"
 #include "tests/server/server_fixture.hpp"
 #include "tests/server/test_pki.hpp"
 
@@ -31,7 +32,7 @@ using Clock = std::chrono::steady_clock;
 using test::since;
 
 std::string source(const std::string& rel) {
-  return std::string(RDS_SOURCE_DIR) + "/" + rel;
+  return rds::test::source_dir() + "/" + rel;
 }
 
 using test::identity;
@@ -60,7 +61,7 @@ class SecureServerTest : public ::testing::Test {
     ASSERT_TRUE(client_->wait_for_server(server_->id(), 20)) << "the secure server was not discovered";
   }
   std::string probe(const std::string& config, const std::string& args) const {
-    return std::string(RDS_SECURE_PROBE) + " " + std::to_string(domain_.domain()) + " " +
+    return rds::test::programs().secure_probe + " " + std::to_string(domain_.domain()) + " " +
            (config == "-" ? "-" : identity(config)) + " " + args + " 2>/dev/null";
   }
   std::unique_ptr<client::RemoteSession> open_puma(DynamicsBackend dynamics = DynamicsBackend::None) {
@@ -108,11 +109,11 @@ TEST_F(SecureJobServerTest, AJobBelongsToTheAuthenticatedIdentityAndNoOtherSeesI
   // client_b (its own process) sees no job, even asking for every owner's, and cannot read this one.
   const std::string as_b = " --server " + server_->id() + " --domain " + std::to_string(domain_.domain()) +
                            " --secure " + identity("client_b");
-  const auto [list_rc, list] = run(std::string(RDS_CLI) + " job list --all" + as_b + " 2>&1");
+  const auto [list_rc, list] = run(rds::test::programs().cli + " job list --all" + as_b + " 2>&1");
   EXPECT_EQ(list_rc, 0) << list;
   EXPECT_EQ(list.find("line.json"), std::string::npos) << list;
   const auto [status_rc, status] =
-      run(std::string(RDS_CLI) + " job status " + std::to_string(id) + as_b + " 2>&1");
+      run(rds::test::programs().cli + " job status " + std::to_string(id) + as_b + " 2>&1");
   EXPECT_NE(status_rc, 0) << status;
   // client_a lists it.
   const client::Reply mine = q.list(true);
@@ -126,12 +127,12 @@ TEST_F(SecureServerTest, ASecureClientRunsTheProgramAsInProcessOnDemandAndStream
   const std::string out = "/tmp/rds-secure-" + std::to_string(getpid());
   const std::string common = " --model " + source("models/puma560.json") + " --program " +
                              source("models/programs/puma_corner.json");
-  const auto [remote_rc, remote] = run(std::string(RDS_CLI) + " simulate" + common + " --server " +
+  const auto [remote_rc, remote] = run(rds::test::programs().cli + " simulate" + common + " --server " +
                                        server_->id() + " --domain " + std::to_string(domain_.domain()) +
                                        " --secure " + identity("client_b") + " --out " + out + "_remote.csv");
   ASSERT_EQ(remote_rc, 0) << remote;
   const auto [local_rc, local] =
-      run(std::string(RDS_CLI) + " simulate" + common + " --out " + out + "_local.csv");
+      run(rds::test::programs().cli + " simulate" + common + " --out " + out + "_local.csv");
   ASSERT_EQ(local_rc, 0) << local;
   EXPECT_EQ(run("cmp " + out + "_remote.csv " + out + "_local.csv").first, 0)
       << "the secure run's trace differs";
@@ -329,7 +330,7 @@ TEST_F(SecureServerTest, ThePacketsOfASecureRunCarryNoJointValueInClearAndThoseO
   test::DomainLock plain_domain;
   test::ServerProcess plain(plain_domain.domain(), "rds-plain");
   LoopbackCapture plain_wire(plain_domain.domain());
-  const auto [plain_rc, plain_out] = run(std::string(RDS_SECURE_PROBE) + " " +
+  const auto [plain_rc, plain_out] = run(rds::test::programs().secure_probe + " " +
                                          std::to_string(plain_domain.domain()) + " - run " + plain.id());
   const std::string plain_bytes = plain_wire.stop();
   ASSERT_EQ(plain_rc, 0) << plain_out;

@@ -7,6 +7,7 @@
 
 #include "sim/kinematics/forward_kinematics.hpp"
 #include "sim/model/load_model.hpp"
+#include "tests/fixtures/build_paths.hpp"
 #include "tests/server/server_fixture.hpp"
 
 namespace rds {
@@ -35,7 +36,7 @@ class ServicesTest : public test::ServerTest {
  protected:
   void SetUp() override {
     ServerTest::SetUp();
-    auto loaded = load_model_file(std::string(RDS_SOURCE_DIR) + "/models/puma560.json");
+    auto loaded = load_model_file(rds::test::source_dir() + "/models/puma560.json");
     ASSERT_TRUE(loaded.ok());
     m = loaded.value();
     auto opened = Session::initialize(m, SessionOptions{});

@@ -7,6 +7,7 @@
 #include "sim/model/load_model.hpp"
 #include "sim/rcs/program_json.hpp"
 #include "sim/session/run_trace.hpp"
+#include "tests/fixtures/build_paths.hpp"
 #include "tests/server/server_fixture.hpp"
 
 namespace rds {
@@ -15,7 +16,7 @@ namespace {
 using test::ServerTest;
 
 std::string source(const std::string& rel) {
-  return std::string(RDS_SOURCE_DIR) + "/" + rel;
+  return rds::test::source_dir() + "/" + rel;
 }
 
 TEST_F(ServerTest, AnnouncesItselfWithItsModelsAndCapacity) {
@@ -219,9 +220,13 @@ TEST_F(ServerTest, TheCliSimulatesOnTheServerWithTheLocalRunsOutput) {
                                                        " --program " +
                                                        source("models/programs/puma_corner.json");
   const std::string remote = " --server " + server_->id() + " --domain " + std::to_string(domain_.domain());
-  ASSERT_EQ(std::system((RDS_CLI + args + " --out " + dir + "l.csv > " + dir + "l.json").c_str()), 0);
-  ASSERT_EQ(std::system((RDS_CLI + args + remote + " --out " + dir + "r.csv > " + dir + "r.json").c_str()),
-            0);
+  ASSERT_EQ(
+      std::system((rds::test::programs().cli + args + " --out " + dir + "l.csv > " + dir + "l.json").c_str()),
+      0);
+  ASSERT_EQ(
+      std::system((rds::test::programs().cli + args + remote + " --out " + dir + "r.csv > " + dir + "r.json")
+                      .c_str()),
+      0);
   EXPECT_EQ(slurp(dir + "r.json"), slurp(dir + "l.json"));
   EXPECT_EQ(slurp(dir + "r.csv"), slurp(dir + "l.csv"));
   EXPECT_GT(slurp(dir + "l.csv").size(), 100000u);
@@ -236,14 +241,16 @@ TEST_F(ServerTest, TheCliSimulatesOnTheServerWithTheLocalRunsOutput) {
   while (open_sessions() != 0 && std::chrono::steady_clock::now() < until)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   const std::string absent = " --server nowhere --wait 0.5 --domain " + std::to_string(domain_.domain());
-  EXPECT_EQ(WEXITSTATUS(std::system((RDS_CLI + args + absent + " 2> " + dir + "e.txt").c_str())), 1);
+  EXPECT_EQ(
+      WEXITSTATUS(std::system((rds::test::programs().cli + args + absent + " 2> " + dir + "e.txt").c_str())),
+      1);
   EXPECT_NE(slurp(dir + "e.txt")
                 .find("no server nowhere discovered within 0.5 s on domain " +
                       std::to_string(domain_.domain()) + " (servers seen: rds-test (0/64))"),
             std::string::npos)
       << slurp(dir + "e.txt");
   // rds servers: the table.
-  ASSERT_EQ(std::system((std::string(RDS_CLI) + " servers --wait 1 --domain " +
+  ASSERT_EQ(std::system((rds::test::programs().cli + " servers --wait 1 --domain " +
                          std::to_string(domain_.domain()) + " > " + dir + "s.txt")
                             .c_str()),
             0);
@@ -252,7 +259,7 @@ TEST_F(ServerTest, TheCliSimulatesOnTheServerWithTheLocalRunsOutput) {
   // rds sessions: a session of this client, with its robot and mode.
   auto [opened, session] = client_->open(server_->id(), model("kr16", DynamicsBackend::None));
   ASSERT_TRUE(session);
-  ASSERT_EQ(std::system((std::string(RDS_CLI) + " sessions --server " + server_->id() + " --domain " +
+  ASSERT_EQ(std::system((rds::test::programs().cli + " sessions --server " + server_->id() + " --domain " +
                          std::to_string(domain_.domain()) + " > " + dir + "l.txt")
                             .c_str()),
             0);

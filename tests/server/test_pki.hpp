@@ -9,13 +9,15 @@
 #include <filesystem>
 #include <string>
 
+#include "tests/fixtures/build_paths.hpp"
+
 namespace rds::test {
 
 inline const std::string& pki() {
   struct Dir {
     std::string path = "/tmp/rds-test-pki-" + std::to_string(getpid());
     Dir() {
-      const std::string cmd = std::string(RDS_SOURCE_DIR) + "/scripts/make-pki.sh " + path + " >/dev/null";
+      const std::string cmd = rds::test::source_dir() + "/scripts/make-pki.sh " + path + " >/dev/null";
       EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
     }
     ~Dir() { std::filesystem::remove_all(path); }

@@ -6,6 +6,7 @@
 #include "sim/rcs/program_json.hpp"
 #include "sim/session/program_runner.hpp"
 #include "sim/session/run_trace.hpp"
+#include "tests/fixtures/build_paths.hpp"
 #include "tests/session/session_fixture.hpp"
 
 namespace rds {
@@ -25,7 +26,7 @@ class RunnerTest : public SessionTest {
     return started.ok() ? started.value().result() : RunResult{};
   }
   Program corner() const {
-    auto p = load_program(std::string(RDS_SOURCE_DIR) + "/models/programs/puma_corner.json", *m);
+    auto p = load_program(rds::test::source_dir() + "/models/programs/puma_corner.json", *m);
     EXPECT_TRUE(p.ok()) << p.error();
     return *p;
   }
