@@ -377,7 +377,7 @@ LookaheadChain::Added LookaheadChain::prepare_joints(const MotionSpec& spec, int
   const Motion& A = motions_.back();
   c.d = *A.spec.approx.ptp_fraction / 2 * std::min(A.length, m.length);
   JointBlend b(q_end_, A.u, m.u, c.d);
-  auto mix = [](double W, const VecX& a, const VecX& b) -> VecX { return (1 - W) * a + W * b; };
+  auto mix = [](double W, const VecX& from, const VecX& to) -> VecX { return (1 - W) * from + W * to; };
   for (int i = 0; i < kBlendParts; ++i) {
     const double lo = b.length() * i / kBlendParts, hi = b.length() * (i + 1) / kBlendParts;
     const double W0 = clothoid_turned(static_cast<double>(i) / kBlendParts);
